@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs the Debian packages stereowalk needs, only those that are missing; quiet when all are there.
+set -euo pipefail
+packages=(cmake ninja-build g++ python3 pkg-config verilator yosys sdcc libeigen3-dev libopencv-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "deps: installing ${missing[*]}"
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
