@@ -1,0 +1,54 @@
+# The register map: stereo_regs.toml is the single source; gen_regmap.py turns it, at build time,
+# into the Verilog, C99 (firmware), C++17 (model, host) and Markdown views under
+# ${CMAKE_CURRENT_BINARY_DIR}/generated/stereowalk/regmap/.
+#
+#   C++:     target_link_libraries(x PRIVATE stereowalk_regmap)
+#            #include "stereowalk/regmap/stereo_regs.hpp"
+#   C:       #include "stereowalk/regmap/stereo_regs.h"   (same target)
+#   Verilog: -I${STEREOWALK_REGMAP_VERILOG_DIR}, `include "stereo_regs.vh" inside the module; a
+#            custom command that reads it should DEPEND on ${STEREOWALK_REGMAP_VERILOG_HEADER}
+#            and its target add_dependencies(... stereowalk_regmap_gen).
+
+if(NOT Python3_EXECUTABLE)
+  find_package(Python3 3.11 REQUIRED COMPONENTS Interpreter)
+elseif(Python3_VERSION VERSION_LESS 3.11)
+  message(FATAL_ERROR "regmap: gen_regmap.py needs Python 3.11 or newer (tomllib); "
+                      "found ${Python3_EXECUTABLE} ${Python3_VERSION}")
+endif()
+
+set(_regmap_map ${CMAKE_CURRENT_SOURCE_DIR}/stereo_regs.toml)
+set(_regmap_gen ${CMAKE_CURRENT_SOURCE_DIR}/gen_regmap.py)
+set(_regmap_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/stereowalk/regmap)
+set(_regmap_outputs
+  ${_regmap_dir}/stereo_regs.vh
+  ${_regmap_dir}/stereo_regs.h
+  ${_regmap_dir}/stereo_regs.hpp
+  ${_regmap_dir}/registers.md)
+
+add_custom_command(
+  OUTPUT ${_regmap_outputs}
+  COMMAND ${Python3_EXECUTABLE} ${_regmap_gen} ${_regmap_map}
+          --verilog ${_regmap_dir}/stereo_regs.vh
+          --c ${_regmap_dir}/stereo_regs.h
+          --cpp ${_regmap_dir}/stereo_regs.hpp
+          --markdown ${_regmap_dir}/registers.md
+  DEPENDS ${_regmap_map} ${_regmap_gen}
+  COMMENT "Generating the register map from stereo_regs.toml"
+  VERBATIM)
+
+# ALL: the headers (and registers.md, which the docs test compares) exist after any full build.
+add_custom_target(stereowalk_regmap_gen ALL DEPENDS ${_regmap_outputs})
+
+add_library(stereowalk_regmap INTERFACE)
+add_library(stereowalk::regmap ALIAS stereowalk_regmap)
+target_include_directories(stereowalk_regmap INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# Interface-library dependencies are followed by every consumer (CMake >= 3.19): the headers are
+# generated before anything that links stereowalk_regmap compiles.
+add_dependencies(stereowalk_regmap stereowalk_regmap_gen)
+
+set(STEREOWALK_REGMAP_VERILOG_DIR ${_regmap_dir}
+    CACHE INTERNAL "Directory of the generated stereo_regs.vh (Verilog include path)")
+set(STEREOWALK_REGMAP_VERILOG_HEADER ${_regmap_dir}/stereo_regs.vh
+    CACHE INTERNAL "The generated stereo_regs.vh")
+set(STEREOWALK_REGMAP_MARKDOWN ${_regmap_dir}/registers.md
+    CACHE INTERNAL "The generated registers.md (docs/registers.md must equal it)")
