@@ -1,0 +1,40 @@
+#include "stereowalk/io/atomic_file.hpp"
+
+#include <system_error>
+
+#include "stereowalk/io/io_error.hpp"
+
+namespace stereowalk::io {
+
+namespace fs = std::filesystem;
+
+OutputSet::~OutputSet() {
+  if (committed_) return;
+  for (const auto& p : pending_) {
+    std::error_code ec;
+    fs::remove(p.tmp, ec);
+  }
+}
+
+void OutputSet::add(const std::string& name,
+                    const std::function<void(const fs::path&)>& write) {
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw IoError(dir_, "cannot create directory: " + ec.message());
+  const fs::path final_path = dir_ / name;
+  // Keep the extension last: OpenCV picks the encoder from it.
+  const fs::path tmp = dir_ / (".tmp-" + final_path.stem().string() + final_path.extension().string());
+  pending_.push_back({tmp, final_path});
+  write(tmp);
+}
+
+void OutputSet::commit() {
+  for (const auto& p : pending_) {
+    std::error_code ec;
+    fs::rename(p.tmp, p.final_path, ec);
+    if (ec) throw IoError(p.final_path, "cannot move into place: " + ec.message());
+  }
+  committed_ = true;
+}
+
+}  // namespace stereowalk::io
