@@ -1,0 +1,28 @@
+// Middlebury-style accuracy of a disparity map against ground truth.
+#pragma once
+
+#include <cstdint>
+
+#include "stereowalk/hls/plane.hpp"
+
+namespace stereowalk::eval {
+
+struct DisparityMetrics {
+  long scored = 0;          // pixels with finite ground truth inside the mask
+  long estimated = 0;       // of those, pixels with a finite estimate
+  double density = 0.0;     // estimated / scored
+  double bad1 = 0.0;        // fraction of estimated pixels with |error| > 1 px
+  double bad2 = 0.0;        // ... > 2 px
+  double bad1_all = 0.0;    // fraction of scored pixels that are missing or off by > 1 px
+  double rms = 0.0;         // RMS error over estimated pixels with |error| <= 1 px (sub-pixel)
+  double mean_abs = 0.0;    // mean |error| over estimated pixels with |error| <= 1 px
+};
+
+// estimate, truth: disparities in pixels, non-finite = none. mask: nonzero = score this pixel
+// (an empty mask scores every pixel with finite ground truth). max_truth: pixels whose true
+// disparity exceeds it are not scored (outside the searched range).
+DisparityMetrics evaluate_disparity(const Plane<float>& estimate, const Plane<float>& truth,
+                                    const Plane<std::uint8_t>& mask = {},
+                                    float max_truth = 1e30f);
+
+}  // namespace stereowalk::eval
