@@ -1,0 +1,3 @@
+add_subdirectory(scene)
+add_subdirectory(eval)
+add_subdirectory(cli)

@@ -1,0 +1,173 @@
+// `stereowalk match`: run the stereo engine on an image pair and write its outputs.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "engine_config.hpp"
+#include "stereowalk/eval/metrics.hpp"
+#include "stereowalk/eval/opencv_baselines.hpp"
+#include "stereowalk/hls/stereo_model.hpp"
+#include "stereowalk/io/atomic_file.hpp"
+#include "stereowalk/io/image_io.hpp"
+#include "stereowalk/io/pfm.hpp"
+
+namespace stereowalk::cli {
+
+namespace {
+
+struct MatchOptions {
+  std::filesystem::path left, right, out, config, ground_truth;
+  int min_reliability = -1;
+  int repeat = 1;
+  int threads = 0;
+  bool json = false;
+};
+
+template <typename F>
+double median_ms(int repeat, F&& f) {
+  std::vector<double> ms;
+  for (int i = 0; i < repeat; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    const auto t1 = std::chrono::steady_clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
+  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+  return ms[ms.size() / 2];
+}
+
+void run_match(const MatchOptions& o) {
+  // Everything is read and checked before anything is written.
+  const EngineConfig config = o.config.empty() ? EngineConfig{} : load_engine_config(o.config);
+  const Plane<std::uint8_t> left = io::read_luma(o.left);
+  const Plane<std::uint8_t> right = io::read_luma(o.right);
+  if (left.width() != right.width() || left.height() != right.height())
+    throw InputError("images differ in size: " + o.left.string() + " is " +
+                     std::to_string(left.width()) + "x" + std::to_string(left.height()) + ", " +
+                     o.right.string() + " is " + std::to_string(right.width()) + "x" +
+                     std::to_string(right.height()));
+  if (auto problem = config.params.check(left.width(), left.height(), config.window))
+    throw InputError(o.left.string() + ": " + *problem);
+  std::optional<Plane<float>> truth;
+  if (!o.ground_truth.empty()) {
+    truth = io::read_pfm(o.ground_truth);
+    if (truth->width() != left.width() || truth->height() != left.height())
+      throw InputError(o.ground_truth.string() + ": ground truth size differs from the images");
+  }
+
+  hls::DisparityFrame frame;
+  const double compute_ms = median_ms(o.repeat, [&] {
+    frame = hls::compute_disparity(left, right, config.params, config.window, o.threads);
+  });
+  std::optional<double> stereobm_ms;
+  if (o.repeat > 1) {
+    // OpenCV's StereoBM on the same images and range, same window, same number of runs.
+    eval::StereoBmRunner bm(left.width(), left.height(),
+                            {config.params.disp_min,
+                             config.params.disp_max - config.params.disp_min + 1, config.window});
+    stereobm_ms = median_ms(o.repeat, [&] { bm.compute(left, right); });
+  }
+
+  const Plane<float> disparity = hls::disparity_to_float(frame, o.min_reliability);
+  long valid = 0;
+  for (int y = 0; y < disparity.height(); ++y)
+    for (int x = 0; x < disparity.width(); ++x) valid += std::isfinite(disparity.at(x, y));
+  const double valid_fraction = double(valid) / double(disparity.size());
+  // How many pixels carry each flag: why pixels were rejected.
+  const std::pair<const char*, std::uint8_t> flag_names[] = {
+      {"valid", hls::kFlagValid},           {"low_texture", hls::kFlagLowTexture},
+      {"ambiguous", hls::kFlagAmbiguous},   {"border", hls::kFlagBorder},
+      {"range_edge", hls::kFlagRangeEdge},  {"low_score", hls::kFlagLowScore},
+      {"truncated", hls::kFlagTruncated}};
+  nlohmann::json flag_counts = nlohmann::json::object();
+  for (const auto& [name, bit] : flag_names) {
+    long n = 0;
+    for (int y = 0; y < frame.flags.height(); ++y)
+      for (int x = 0; x < frame.flags.width(); ++x) n += (frame.flags.at(x, y) & bit) != 0;
+    flag_counts[name] = n;
+  }
+
+  io::OutputSet outputs(o.out);
+  outputs.add("disparity.pfm", [&](const auto& p) { io::write_pfm(p, disparity); });
+  outputs.add("disparity.png", [&](const auto& p) {
+    io::write_png(p, io::colorize_disparity(disparity, config.params.disp_max));
+  });
+  outputs.add("reliability.png", [&](const auto& p) { io::write_png(p, frame.reliability); });
+  outputs.add("flags.png", [&](const auto& p) { io::write_png(p, frame.flags); });
+  outputs.commit();
+
+  std::optional<eval::DisparityMetrics> m;
+  if (truth) m = eval::evaluate_disparity(disparity, *truth, {}, config.params.disp_max);
+
+  if (o.json) {
+    nlohmann::json j = {{"width", left.width()},
+                        {"height", left.height()},
+                        {"window", config.window},
+                        {"disp_min", config.params.disp_min},
+                        {"disp_max", config.params.disp_max},
+                        {"valid_fraction", valid_fraction},
+                        {"compute_ms", compute_ms},
+                        {"repeat", o.repeat},
+                        {"flag_counts", flag_counts},
+                        {"out", o.out.string()}};
+    if (stereobm_ms) {
+      j["opencv_stereobm_ms"] = *stereobm_ms;
+      j["speed_ratio_vs_stereobm"] = *stereobm_ms / compute_ms;
+    }
+    if (m) j["ground_truth"] = {{"bad1", m->bad1}, {"bad2", m->bad2}, {"density", m->density},
+                                {"rms_subpixel", m->rms}};
+    std::printf("%s\n", j.dump().c_str());
+    return;
+  }
+  std::printf("match: %dx%d, window %d, disparities %d..%d: %.1f%% valid, %.2f ms per frame "
+              "(median of %d)\n",
+              left.width(), left.height(), config.window, config.params.disp_min,
+              config.params.disp_max, 100.0 * valid_fraction, compute_ms, o.repeat);
+  if (stereobm_ms)
+    std::printf("match: OpenCV StereoBM on the same images: %.2f ms per frame (model is %.2fx "
+                "its speed)\n",
+                *stereobm_ms, *stereobm_ms / compute_ms);
+  if (m)
+    std::printf("match: against %s: bad-1 %.2f%%, bad-2 %.2f%%, density %.1f%%, sub-pixel RMS "
+                "%.3f px\n",
+                o.ground_truth.string().c_str(), 100 * m->bad1, 100 * m->bad2, 100 * m->density,
+                m->rms);
+  std::printf("match: wrote disparity.pfm, disparity.png, reliability.png, flags.png to %s\n",
+              o.out.string().c_str());
+}
+
+}  // namespace
+
+void add_match_command(CLI::App& app) {
+  auto opts = std::make_shared<MatchOptions>();
+  CLI::App* cmd = app.add_subcommand("match", "Run the stereo engine (bit-accurate model) on a pair");
+  cmd->add_option("LEFT", opts->left, "Left image (PNG, PGM, PPM or JPEG; colour becomes luma)")
+      ->required();
+  cmd->add_option("RIGHT", opts->right, "Right image, same size")->required();
+  cmd->add_option("--out", opts->out, "Output directory")->required();
+  cmd->add_option("--config", opts->config,
+                  "JSON file of stereo parameters (register names in lower case, and window)");
+  cmd->add_option("--min-reliability", opts->min_reliability,
+                  "Keep every computed pixel with at least this reliability (0 keeps all); "
+                  "default: pixels flagged valid")
+      ->check(CLI::Range(0, 255));
+  cmd->add_option("--repeat", opts->repeat,
+                  "Run the compute N times and report the median; N > 1 also times OpenCV "
+                  "StereoBM on the same images")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--threads", opts->threads, "Threads (0 = all cores)")->check(CLI::Range(0, 256));
+  cmd->add_option("--ground-truth", opts->ground_truth,
+                  "Ground-truth disparity PFM: also print bad-1, bad-2, density, sub-pixel RMS");
+  cmd->add_flag("--json", opts->json, "Print one JSON line instead of text");
+  cmd->callback([opts] { run_match(*opts); });
+}
+
+}  // namespace stereowalk::cli

@@ -1,0 +1,22 @@
+// Subcommands of the `stereowalk` binary. Each add_* registers its options and its callback.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace stereowalk::cli {
+
+// Bad input from the user (a file, an option value): one message, exit status 2, and no
+// output files written.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+void add_render_command(CLI::App& app);
+void add_match_command(CLI::App& app);
+void add_evaluate_command(CLI::App& app);
+
+}  // namespace stereowalk::cli

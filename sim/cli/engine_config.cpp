@@ -1,0 +1,55 @@
+#include "engine_config.hpp"
+
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "stereowalk/regmap/stereo_regs.hpp"
+
+namespace stereowalk::cli {
+
+EngineConfig load_engine_config(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot open config file");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path.string() + ": not valid JSON: " + e.what());
+  }
+  if (!doc.is_object()) throw InputError(path.string() + ": expected a JSON object of parameters");
+  EngineConfig config;
+  auto& p = config.params;
+  const std::pair<const char*, std::uint8_t*> shadowed[] = {
+      {"disp_min", &p.disp_min},         {"disp_max", &p.disp_max},
+      {"texture_min", &p.texture_min},   {"score_min", &p.score_min},
+      {"ambiguity_min", &p.ambiguity_min}, {"reliability_min", &p.reliability_min}};
+  for (const auto& [key, value] : doc.items()) {
+    const std::string where = path.string() + ": \"" + key + "\"";
+    if (!value.is_number_integer())
+      throw InputError(where + " must be an integer, not " + value.dump());
+    const auto v = value.get<long long>();
+    if (key == "window") {
+      if (!hls::is_supported_window(static_cast<int>(v)))
+        throw InputError(where + " = " + std::to_string(v) + ": the window must be 5, 7, 9 or 11");
+      config.window = static_cast<int>(v);
+      continue;
+    }
+    std::uint8_t* target = nullptr;
+    for (const auto& [name, field] : shadowed)
+      if (key == name) target = field;
+    const regmap::FieldInfo* info = regmap::find_field(key);
+    if (target == nullptr || info == nullptr)
+      throw InputError(where + " is not a stereo parameter (known: disp_min, disp_max, "
+                               "texture_min, score_min, ambiguity_min, reliability_min, window)");
+    if (v < info->min || v > info->max)
+      throw InputError(where + " = " + std::to_string(v) + " is outside its range " +
+                       std::to_string(info->min) + ".." + std::to_string(info->max));
+    *target = static_cast<std::uint8_t>(v);
+  }
+  return config;
+}
+
+}  // namespace stereowalk::cli

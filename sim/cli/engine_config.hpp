@@ -1,0 +1,20 @@
+// Loading the engine's parameter set from a JSON file of register values.
+#pragma once
+
+#include <filesystem>
+
+#include "stereowalk/hls/stereo_model.hpp"
+
+namespace stereowalk::cli {
+
+struct EngineConfig {
+  hls::EngineParams params = hls::EngineParams::defaults();
+  int window = hls::kDefaultWindow;
+};
+
+// {"disp_min": 0, "disp_max": 63, "texture_min": 3, "score_min": 128, "ambiguity_min": 16,
+//  "reliability_min": 16, "window": 7}: any subset; keys are the register names of
+// regmap/stereo_regs.toml in lower case. Throws InputError naming the file, key and problem.
+EngineConfig load_engine_config(const std::filesystem::path& path);
+
+}  // namespace stereowalk::cli

@@ -1,0 +1,30 @@
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "stereowalk/io/io_error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"stereowalk: stereo head (FPGA engine, firmware) and humanoid navigation stack"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "stereowalk 0.1.0");
+  stereowalk::cli::add_render_command(app);
+  stereowalk::cli::add_match_command(app);
+  stereowalk::cli::add_evaluate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  } catch (const stereowalk::cli::InputError& e) {
+    std::fprintf(stderr, "stereowalk: error: %s\n", e.what());
+    return 2;
+  } catch (const stereowalk::io::IoError& e) {
+    std::fprintf(stderr, "stereowalk: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stereowalk: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

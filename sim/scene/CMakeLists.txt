@@ -1,0 +1,11 @@
+# The simulated world: textured floor, boxes, walls and decals, the stereo head, and a ray-cast
+# renderer producing stereo pairs with exact ground truth.
+add_library(stereowalk_scene
+  src/camera_rig.cpp
+  src/texture.cpp
+  src/world.cpp
+  src/renderer.cpp
+  src/scenes.cpp)
+target_include_directories(stereowalk_scene PUBLIC include)
+target_link_libraries(stereowalk_scene PUBLIC Eigen3::Eigen stereowalk_io opencv_core
+  PRIVATE Threads::Threads stereowalk_warnings)

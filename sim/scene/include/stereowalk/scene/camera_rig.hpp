@@ -1,0 +1,57 @@
+// The simulated stereo head: a rectified pinhole pair and the projections between pixels,
+// camera frames and the world.
+//
+// Frames: the world is x forward, y left, z up (ROS REP 103) with the floor at z = 0. A camera's
+// optical frame is x right, y down, z forward. The right camera is the left one translated by
+// +baseline along the left camera's x axis, so a left pixel (x, y) with disparity d matches the
+// right pixel (x - d, y), and d = fx * baseline / Z with Z the depth along the optical axis.
+// Pixel (x, y) has its centre at the integer coordinates (x, y).
+#pragma once
+
+#include <filesystem>
+#include <numbers>
+
+#include <Eigen/Geometry>
+
+namespace stereowalk::scene {
+
+struct CameraRig {
+  int width = 352;
+  int height = 288;
+  double fx = 200, fy = 200, cx = 175.5, cy = 143.5;  // pixels, shared by both cameras
+  double baseline = 0.05;                             // metres, left to right camera centre
+  Eigen::Isometry3d world_from_left = Eigen::Isometry3d::Identity();
+};
+
+// The head camera pose of the robot standing on the floor: the left camera centre at
+// (x, y, head_height), looking along the heading `yaw` (about world z, 0 = world +x) and tilted
+// down by `pitch_rad` (positive looks down), no roll. Intrinsics and baseline are the defaults.
+CameraRig make_head_rig(double head_height = 0.45, double pitch_rad = std::numbers::pi / 6.0,
+                        double x = 0.0, double y = 0.0, double yaw = 0.0);
+
+// Pose of the right camera: the left one moved by +baseline along its own x axis.
+Eigen::Isometry3d world_from_right(const CameraRig& rig);
+
+// Unnormalized direction (z = 1) of the ray through pixel coordinates (u, v), in the optical
+// frame of either camera (both share the intrinsics).
+Eigen::Vector3d pixel_ray(const CameraRig& rig, double u, double v);
+
+// The point at depth z (along the optical axis) seen at pixel (u, v), in that camera's frame.
+Eigen::Vector3d back_project(const CameraRig& rig, double u, double v, double depth);
+
+// Pixel coordinates of a point given in a camera's optical frame; its z must be > 0.
+Eigen::Vector2d project(const CameraRig& rig, const Eigen::Vector3d& point_in_camera);
+
+// The world point seen by the left camera at pixel (u, v) and depth z.
+Eigen::Vector3d world_point(const CameraRig& rig, double u, double v, double depth);
+
+double disparity_from_depth(const CameraRig& rig, double depth);  // fx * baseline / depth
+double depth_from_disparity(const CameraRig& rig, double disparity);
+
+// Writes the calibration the host needs, as cv::FileStorage YAML with the keys image_width,
+// image_height, fx, fy, cx, cy, baseline (m), camera_height (m), camera_pitch (rad, positive
+// looks down). Throws io::IoError when the file cannot be written.
+void write_camera_yaml(const std::filesystem::path& path, const CameraRig& rig,
+                       double head_height, double pitch_rad);
+
+}  // namespace stereowalk::scene

@@ -1,0 +1,72 @@
+#include "stereowalk/scene/camera_rig.hpp"
+
+#include <opencv2/core.hpp>
+
+#include "stereowalk/io/io_error.hpp"
+
+namespace stereowalk::scene {
+
+CameraRig make_head_rig(double head_height, double pitch_rad, double x, double y, double yaw) {
+  // Optical axes in world terms for a level camera looking along world +x:
+  // optical x (right) = world -y, optical y (down) = world -z, optical z (forward) = world +x.
+  Eigen::Matrix3d level;
+  level.col(0) = -Eigen::Vector3d::UnitY();
+  level.col(1) = -Eigen::Vector3d::UnitZ();
+  level.col(2) = Eigen::Vector3d::UnitX();
+  // A positive rotation about world y (left) tilts +x towards -z: looking down.
+  const Eigen::Matrix3d rotation =
+      (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+       Eigen::AngleAxisd(pitch_rad, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix() *
+      level;
+  CameraRig rig;
+  rig.world_from_left.setIdentity();
+  rig.world_from_left.linear() = rotation;
+  rig.world_from_left.translation() = Eigen::Vector3d(x, y, head_height);
+  return rig;
+}
+
+Eigen::Isometry3d world_from_right(const CameraRig& rig) {
+  return rig.world_from_left * Eigen::Translation3d(rig.baseline, 0.0, 0.0);
+}
+
+Eigen::Vector3d pixel_ray(const CameraRig& rig, double u, double v) {
+  return {(u - rig.cx) / rig.fx, (v - rig.cy) / rig.fy, 1.0};
+}
+
+Eigen::Vector3d back_project(const CameraRig& rig, double u, double v, double depth) {
+  return depth * pixel_ray(rig, u, v);
+}
+
+Eigen::Vector2d project(const CameraRig& rig, const Eigen::Vector3d& p) {
+  return {rig.fx * p.x() / p.z() + rig.cx, rig.fy * p.y() / p.z() + rig.cy};
+}
+
+Eigen::Vector3d world_point(const CameraRig& rig, double u, double v, double depth) {
+  return rig.world_from_left * back_project(rig, u, v, depth);
+}
+
+double disparity_from_depth(const CameraRig& rig, double depth) {
+  return rig.fx * rig.baseline / depth;
+}
+
+double depth_from_disparity(const CameraRig& rig, double disparity) {
+  return rig.fx * rig.baseline / disparity;
+}
+
+void write_camera_yaml(const std::filesystem::path& path, const CameraRig& rig,
+                       double head_height, double pitch_rad) {
+  try {
+    cv::FileStorage fs(path.string(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+    if (!fs.isOpened()) throw io::IoError(path, "cannot open for writing");
+    fs << "image_width" << rig.width << "image_height" << rig.height;
+    fs << "fx" << rig.fx << "fy" << rig.fy << "cx" << rig.cx << "cy" << rig.cy;
+    fs << "baseline" << rig.baseline;
+    fs << "camera_height" << head_height << "camera_pitch" << pitch_rad;
+    fs.release();
+  } catch (const cv::Exception& e) {
+    throw io::IoError(path, std::string("cannot write camera YAML: ") + e.what());
+  }
+}
+
+}  // namespace stereowalk::scene

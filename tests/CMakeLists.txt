@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# Tests count pixels in longs and report ratios as doubles: -Wconversion there is noise.
+add_library(stereowalk_test_warnings INTERFACE)
+target_compile_options(stereowalk_test_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+
+# Float reference of the engine's algorithm (double precision), used by the model's tests.
+add_library(stereowalk_reference STATIC reference/float_stereo.cpp)
+target_include_directories(stereowalk_reference PUBLIC reference)
+target_link_libraries(stereowalk_reference PUBLIC stereowalk_hls PRIVATE stereowalk_warnings)
+
+# Test data copied from ../shared/data (see tests/data/README.md for sources and citations).
+set(STEREOWALK_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+add_subdirectory(regmap)
+add_subdirectory(hls)
+add_subdirectory(scene)
+add_subdirectory(cli)

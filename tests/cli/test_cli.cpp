@@ -1,0 +1,189 @@
+// The `stereowalk` binary as a user meets it: outputs, --json, and every bad-input case
+// (one clear message, exit status 2, nothing written and nothing already there changed).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "stereowalk/io/image_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CmdResult {
+  int status = -1;
+  std::string out;  // stdout and stderr
+};
+
+CmdResult run(const std::string& args) {
+  const std::string cmd = std::string(STEREOWALK_BIN) + " " + args + " 2>&1";
+  CmdResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.out += buf.data();
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("stereowalk_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A rendered pair shared by the tests (rendered once per test; cheap).
+  fs::path scene() {
+    const fs::path s = dir_ / "scene";
+    const CmdResult r = run("render --scene default --out " + s.string());
+    EXPECT_EQ(r.status, 0) << r.out;
+    return s;
+  }
+
+  std::string write_file(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+
+  // Runs a command that must fail with exit 2 and a message containing `expect`, leaving the
+  // output directory exactly as it was (here: one sentinel file, untouched).
+  void expect_rejected(const std::string& args, const std::string& expect) {
+    const fs::path out = dir_ / "out";
+    fs::create_directories(out);
+    std::ofstream(out / "disparity.pfm") << "sentinel";
+    const CmdResult r = run(args + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(expect), std::string::npos) << "message lacks '" << expect << "':\n" << r.out;
+    int files = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++files;
+    EXPECT_EQ(files, 1) << "partial output left by: " << args;
+    std::ifstream in(out / "disparity.pfm");
+    std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(content, "sentinel");
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(CliTest, RenderThenMatchWritesEveryOutput) {
+  const fs::path s = scene();
+  for (const char* f : {"left.png", "right.png", "gt_disparity.pfm", "nonocc.png", "camera.yaml"})
+    EXPECT_TRUE(fs::exists(s / f)) << f;
+  const fs::path out = dir_ / "match";
+  const CmdResult r = run("match " + (s / "left.png").string() + " " + (s / "right.png").string() +
+                    " --out " + out.string() + " --json --repeat 3");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 352);
+  EXPECT_EQ(j["height"], 288);
+  EXPECT_GT(j["valid_fraction"].get<double>(), 0.3);
+  EXPECT_GT(j["compute_ms"].get<double>(), 0.0);
+  EXPECT_GT(j["opencv_stereobm_ms"].get<double>(), 0.0);
+  for (const char* f : {"disparity.pfm", "disparity.png", "reliability.png", "flags.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto rel = stereowalk::io::read_luma(out / "reliability.png");
+  EXPECT_EQ(rel.width(), 352);
+}
+
+TEST_F(CliTest, MinReliabilityZeroKeepsEveryComputedPixel) {
+  const fs::path s = scene();
+  const std::string pair = (s / "left.png").string() + " " + (s / "right.png").string();
+  const CmdResult strict = run("match " + pair + " --out " + (dir_ / "a").string() + " --json");
+  const CmdResult all = run("match " + pair + " --out " + (dir_ / "b").string() +
+                      " --json --min-reliability 0");
+  ASSERT_EQ(strict.status, 0) << strict.out;
+  ASSERT_EQ(all.status, 0) << all.out;
+  EXPECT_GT(nlohmann::json::parse(all.out)["valid_fraction"].get<double>(),
+            nlohmann::json::parse(strict.out)["valid_fraction"].get<double>());
+}
+
+TEST_F(CliTest, HelpOnEverySubcommand) {
+  for (const char* sub : {"render", "match", "evaluate"}) {
+    const CmdResult r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.status, 0) << sub;
+    EXPECT_NE(r.out.find("--out"), std::string::npos) << sub << r.out;
+  }
+}
+
+TEST_F(CliTest, MatchRejectsMissingFile) {
+  const fs::path s = scene();
+  expect_rejected("match " + (dir_ / "nope.png").string() + " " + (s / "right.png").string(),
+                  "nope.png: no such file");
+}
+
+TEST_F(CliTest, MatchRejectsUndecodableFile) {
+  const fs::path s = scene();
+  const std::string bad = write_file("bad.png", "this is not an image");
+  expect_rejected("match " + bad + " " + (s / "right.png").string(), "cannot decode");
+}
+
+TEST_F(CliTest, MatchRejectsDifferentSizes) {
+  const fs::path s = scene();
+  expect_rejected("match " + (s / "left.png").string() + " " +
+                      (fs::path(STEREOWALK_TEST_DATA) / "middlebury/tsukuba/right.ppm").string(),
+                  "differ in size");
+}
+
+TEST_F(CliTest, MatchRejectsImageSmallerThanWindow) {
+  const std::string tiny = (dir_ / "tiny.pgm").string();
+  std::ofstream(tiny, std::ios::binary) << "P5\n4 4\n255\n" << std::string(16, '\x40');
+  expect_rejected("match " + tiny + " " + tiny, "smaller than");
+}
+
+TEST_F(CliTest, MatchRejectsRangeThatDoesNotFit) {
+  const std::string narrow = (dir_ / "narrow.pgm").string();
+  std::ofstream(narrow, std::ios::binary) << "P5\n40 40\n255\n" << std::string(1600, '\x40');
+  const std::string cfg = write_file("c.json", R"({"disp_min": 40, "disp_max": 63})");
+  expect_rejected("match " + narrow + " " + narrow + " --config " + cfg, "does not fit");
+}
+
+TEST_F(CliTest, MatchRejectsBadConfigValues) {
+  const fs::path s = scene();
+  const std::string pair = (s / "left.png").string() + " " + (s / "right.png").string();
+  expect_rejected("match " + pair + " --config " + write_file("a.json", R"({"disp_max": 64})"),
+                  "\"disp_max\" = 64 is outside its range 2..63");
+  expect_rejected("match " + pair + " --config " + write_file("b.json", R"({"disp_min": 30, "disp_max": 31})"),
+                  "DISP_MIN + 2");
+  expect_rejected("match " + pair + " --config " + write_file("c.json", R"({"window": 8})"),
+                  "5, 7, 9 or 11");
+  expect_rejected("match " + pair + " --config " + write_file("d.json", R"({"gain": 3})"),
+                  "\"gain\" is not a stereo parameter");
+  expect_rejected("match " + pair + " --config " + write_file("e.json", R"({"score_min": "high"})"),
+                  "must be an integer");
+  expect_rejected("match " + pair + " --config " + write_file("f.json", "{disp_min: 1"),
+                  "not valid JSON");
+  expect_rejected("match " + pair + " --config " + (dir_ / "missing.json").string(),
+                  "cannot open config file");
+}
+
+TEST_F(CliTest, MatchRejectsBadOptionValues) {
+  const fs::path s = scene();
+  const std::string pair = (s / "left.png").string() + " " + (s / "right.png").string();
+  expect_rejected("match " + pair + " --min-reliability 300", "min-reliability");
+  expect_rejected("match " + pair + " --repeat 0", "repeat");
+}
+
+TEST_F(CliTest, RenderRejectsBadArguments) {
+  const CmdResult unknown = run("render --scene nowhere --out " + (dir_ / "r").string());
+  EXPECT_EQ(unknown.status, 2) << unknown.out;
+  EXPECT_NE(unknown.out.find("nowhere"), std::string::npos) << unknown.out;
+  EXPECT_FALSE(fs::exists(dir_ / "r" / "left.png"));
+  const CmdResult both = run("render --scene default --seed 3 --out " + (dir_ / "r").string());
+  EXPECT_EQ(both.status, 2) << both.out;
+  const CmdResult neither = run("render --out " + (dir_ / "r").string());
+  EXPECT_EQ(neither.status, 2) << neither.out;
+}
+
+}  // namespace
