@@ -22,7 +22,7 @@ scene = sys.argv[1]
 names = {"model": "stereowalk model", "opencv_stereobm": "OpenCV StereoBM",
          "opencv_stereosgbm": "OpenCV StereoSGBM"}
 for key, m in json.load(sys.stdin).items():
-    print(f"| {scene} | {names[key]} | {100*m[\"bad1\"]:.2f} | {100*m[\"bad2\"]:.2f} | "
-          f"{100*m[\"density\"]:.1f} | {m[\"rms_subpixel\"]:.3f} |")
+    print("| %s | %s | %.2f | %.2f | %.1f | %.3f |" % (scene, names[key], 100 * m["bad1"],
+          100 * m["bad2"], 100 * m["density"], m["rms_subpixel"]))
 ' "$scene"
 done

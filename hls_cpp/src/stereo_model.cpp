@@ -138,8 +138,9 @@ class RowBand {
       v->assign(w, 0);
     col_lr_.assign(w * units_, 0);
     right_scale_.assign(w, 0);
-    scores_.assign(w * (units_ + 2), kNoPeak);
-    for (auto* v : {&best_, &best_minus_, &best_plus_, &second_, &best_d_}) v->assign(w, 0);
+    for (auto* v : {&score_prev2_, &score_prev_, &score_cur_, &best_, &best_minus_, &best_plus_,
+                    &second_, &best_d_})
+      v->assign(w, kNoPeak);
   }
 
   void run(int row_begin, int row_end, DisparityFrame& out) {
@@ -224,26 +225,33 @@ class RowBand {
       right_scale_[x] =
           right_scale(rsqrt(window_variance(kN, sum_r_[x], box(col_sq_r_.data(), x))));
     }
-    // Every unit's scores for this row (rows 0 and units + 1 are the "minus infinity" neighbours
-    // of the range ends), as the units' output registers hold them in the same clock.
+    // Units' scores in disparity order; the tracker looks at unit d - 1 once unit d is known.
+    // Three rows rotate: scores at d - 2 ("before"), d - 1 ("here") and d ("after").
+    std::fill(score_prev_.begin(), score_prev_.end(), kNoPeak);  // scores at DISP_MIN - 1
     std::fill(best_.begin(), best_.end(), kNoPeak);
     std::fill(second_.begin(), second_.end(), kNoPeak);
-    for (int u = 0; u < units_; ++u) {
+    for (int u = 0; u <= units_; ++u) {
       const int d = params_.disp_min + u;
-      std::int32_t* __restrict cur = score_row(u + 1);
-      const std::uint32_t* __restrict c = col_lr(u);
-      const std::uint32_t* __restrict sl = sum_l_.data();
-      const std::uint32_t* __restrict sr = sum_r_.data();
-      const std::int32_t* __restrict mr = right_scale_.data();
-      const int x_first = std::min(d + kR, x_end);
-      std::fill(cur, cur + x_first, kNoPeak);
-      for (int x = x_first; x < x_end; ++x) {
-        std::uint32_t s = 0;
-        for (int i = -kR; i <= kR; ++i) s += c[x + i];
-        cur[x] = unit_score(window_covariance(kN, s, sl[x], sr[x - d]), mr[x - d]);
+      std::int32_t* __restrict cur = score_cur_.data();
+      if (u < units_) {
+        const std::uint32_t* __restrict c = col_lr(u);
+        const std::uint32_t* __restrict sl = sum_l_.data();
+        const std::uint32_t* __restrict sr = sum_r_.data();
+        const std::int32_t* __restrict mr = right_scale_.data();
+        const int x_first = std::min(d + kR, x_end);
+        std::fill(cur, cur + x_first, kNoPeak);
+        for (int x = x_first; x < x_end; ++x) {
+          std::uint32_t s = 0;
+          for (int i = -kR; i <= kR; ++i) s += c[x + i];
+          cur[x] = unit_score(window_covariance(kN, s, sl[x], sr[x - d]), mr[x - d]);
+        }
+      } else {
+        std::fill(score_cur_.begin(), score_cur_.end(), kNoPeak);  // scores at DISP_MAX + 1
       }
+      if (u > 0) track_peaks(d - 1, x_end);
+      std::swap(score_prev2_, score_prev_);
+      std::swap(score_prev_, score_cur_);
     }
-    for (int u = 0; u < units_; ++u) track_peaks(u, x_end);
     for (int x = kR; x < x_end; ++x) {
       PeakSearch peak{best_[x], best_minus_[x], best_plus_[x], second_[x], best_d_[x]};
       const int last_d = std::min<int>(params_.disp_max, x - kR);
@@ -251,22 +259,19 @@ class RowBand {
     }
   }
 
-  std::int32_t* score_row(int row) { return scores_.data() + static_cast<std::size_t>(row) * width_; }
-
 
   // Disparity d's score is a local maximum when it beats d - 1 and is not beaten by d + 1; the
   // best and second-best local maxima are kept (ties: the smaller disparity stays best).
   // Branch-free so that it vectorizes: every select below is a blend.
-  void track_peaks(int u, int x_end) {
-    const std::int32_t* __restrict before = score_row(u);
-    const std::int32_t* __restrict here = score_row(u + 1);
-    const std::int32_t* __restrict after = score_row(u + 2);
+  void track_peaks(int d, int x_end) {
+    const std::int32_t* __restrict before = score_prev2_.data();
+    const std::int32_t* __restrict here = score_prev_.data();
+    const std::int32_t* __restrict after = score_cur_.data();
     std::int32_t* __restrict best = best_.data();
     std::int32_t* __restrict best_minus = best_minus_.data();
     std::int32_t* __restrict best_plus = best_plus_.data();
     std::int32_t* __restrict second = second_.data();
     std::int32_t* __restrict best_d = best_d_.data();
-    const std::int32_t d = params_.disp_min + u;
 #pragma omp simd
     for (int x = kR; x < x_end; ++x) {
       const std::int32_t v = here[x];
@@ -292,7 +297,7 @@ class RowBand {
   std::vector<std::uint32_t> col_sum_l_, col_sq_l_, col_sum_r_, col_sq_r_, col_lr_;
   std::vector<std::uint32_t> sum_l_, sum_r_, var_l_;
   std::vector<std::int32_t> right_scale_;
-  std::vector<std::int32_t> scores_;
+  std::vector<std::int32_t> score_prev2_, score_prev_, score_cur_;
   std::vector<std::int32_t> best_, best_minus_, best_plus_, second_, best_d_;
 };
 

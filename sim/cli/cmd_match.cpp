@@ -95,11 +95,33 @@ void run_match(const MatchOptions& o) {
     flag_counts[name] = n;
   }
 
+  // Side by side for a quick look: left image, false-colour disparity, reliability.
+  // Colours span the disparities present (up to the 99.5th percentile, so that a few outliers
+  // do not compress the scale), so a near scene does not look uniformly blue.
+  std::vector<float> finite;
+  for (int y = 0; y < disparity.height(); ++y)
+    for (int x = 0; x < disparity.width(); ++x)
+      if (std::isfinite(disparity.at(x, y))) finite.push_back(disparity.at(x, y));
+  float max_disparity = 1.0f;
+  if (!finite.empty()) {
+    const auto k = finite.begin() + static_cast<std::ptrdiff_t>(finite.size() * 995 / 1000);
+    std::nth_element(finite.begin(), k, finite.end());
+    max_disparity = std::max(max_disparity, *k);
+  }
+  const Plane<io::Rgb> colour = io::colorize_disparity(disparity, max_disparity);
+  Plane<io::Rgb> overview(3 * left.width(), left.height());
+  for (int y = 0; y < left.height(); ++y)
+    for (int x = 0; x < left.width(); ++x) {
+      const std::uint8_t l = left.at(x, y), r = frame.reliability.at(x, y);
+      overview.at(x, y) = {l, l, l};
+      overview.at(x + left.width(), y) = colour.at(x, y);
+      overview.at(x + 2 * left.width(), y) = {r, r, r};
+    }
+
   io::OutputSet outputs(o.out);
   outputs.add("disparity.pfm", [&](const auto& p) { io::write_pfm(p, disparity); });
-  outputs.add("disparity.png", [&](const auto& p) {
-    io::write_png(p, io::colorize_disparity(disparity, config.params.disp_max));
-  });
+  outputs.add("disparity.png", [&](const auto& p) { io::write_png(p, colour); });
+  outputs.add("overview.png", [&](const auto& p) { io::write_png(p, overview); });
   outputs.add("reliability.png", [&](const auto& p) { io::write_png(p, frame.reliability); });
   outputs.add("flags.png", [&](const auto& p) { io::write_png(p, frame.flags); });
   outputs.commit();
@@ -140,7 +162,7 @@ void run_match(const MatchOptions& o) {
                 "%.3f px\n",
                 o.ground_truth.string().c_str(), 100 * m->bad1, 100 * m->bad2, 100 * m->density,
                 m->rms);
-  std::printf("match: wrote disparity.pfm, disparity.png, reliability.png, flags.png to %s\n",
+  std::printf("match: wrote disparity.pfm, disparity.png, reliability.png, flags.png, overview.png to %s\n",
               o.out.string().c_str());
 }
 

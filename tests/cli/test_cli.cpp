@@ -91,7 +91,7 @@ TEST_F(CliTest, RenderThenMatchWritesEveryOutput) {
   EXPECT_GT(j["valid_fraction"].get<double>(), 0.3);
   EXPECT_GT(j["compute_ms"].get<double>(), 0.0);
   EXPECT_GT(j["opencv_stereobm_ms"].get<double>(), 0.0);
-  for (const char* f : {"disparity.pfm", "disparity.png", "reliability.png", "flags.png"})
+  for (const char* f : {"disparity.pfm", "disparity.png", "reliability.png", "flags.png", "overview.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto rel = stereowalk::io::read_luma(out / "reliability.png");
   EXPECT_EQ(rel.width(), 352);

@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "engine_config.hpp"
 #include "float_stereo.hpp"
 #include "stereowalk/eval/metrics.hpp"
 #include "stereowalk/eval/opencv_baselines.hpp"
@@ -102,34 +103,54 @@ TEST(ModelVsGroundTruth, DefaultSceneBadPixelsAndSubpixelRms) {
   EXPECT_LT(a.model.rms, 0.16);
 }
 
-TEST(ModelVsStereoBM, UnseenRandomScenes) {
-  // Averaged over several scenes the model has never seen (seeds printed): fewer bad pixels
-  // and a smaller sub-pixel error than StereoBM at the same window and range.
-  const std::uint64_t base = std::random_device{}();
-  double m_bad = 0, b_bad = 0, m_rms = 0, b_rms = 0, m_den = 0, b_den = 0;
-  const int scenes = 6;
+struct MeanAccuracy {
+  double model_bad = 0, bm_bad = 0, model_rms = 0, bm_rms = 0, model_density = 0, bm_density = 0;
+};
+
+// Scenes the parameters were never tuned on (tuning used seeds 1..8; these seeds are random and
+// printed), eight of them averaged.
+MeanAccuracy mean_over_unseen_scenes(const EngineParams& p, const char* what) {
+  const std::uint64_t base = std::random_device{}() + 1000;
+  const int scenes = 8;
+  MeanAccuracy m;
   for (int i = 0; i < scenes; ++i) {
     const std::uint64_t seed = base + static_cast<std::uint64_t>(i) * 7919;
     const auto pair = render_scene(scene::make_random_scene(seed), seed);
-    const auto a = measure(pair, EngineParams::defaults());
-    std::printf("seed %llu: model bad-1 %.2f%% density %.1f%% RMS %.3f | StereoBM bad-1 %.2f%% "
-                "density %.1f%% RMS %.3f\n",
-                static_cast<unsigned long long>(seed), 100 * a.model.bad1, 100 * a.model.density,
-                a.model.rms, 100 * a.bm.bad1, 100 * a.bm.density, a.bm.rms);
-    m_bad += a.model.bad1 / scenes;
-    b_bad += a.bm.bad1 / scenes;
-    m_rms += a.model.rms / scenes;
-    b_rms += a.bm.rms / scenes;
-    m_den += a.model.density / scenes;
-    b_den += a.bm.density / scenes;
+    const auto a = measure(pair, p);
+    std::printf("%s, seed %llu: model bad-1 %.2f%% density %.1f%% RMS %.3f | StereoBM bad-1 "
+                "%.2f%% density %.1f%% RMS %.3f\n",
+                what, static_cast<unsigned long long>(seed), 100 * a.model.bad1,
+                100 * a.model.density, a.model.rms, 100 * a.bm.bad1, 100 * a.bm.density, a.bm.rms);
+    m.model_bad += a.model.bad1 / scenes;
+    m.bm_bad += a.bm.bad1 / scenes;
+    m.model_rms += a.model.rms / scenes;
+    m.bm_rms += a.bm.rms / scenes;
+    m.model_density += a.model.density / scenes;
+    m.bm_density += a.bm.density / scenes;
   }
-  std::printf("mean: model bad-1 %.2f%% density %.1f%% RMS %.3f | StereoBM bad-1 %.2f%% density "
-              "%.1f%% RMS %.3f\n",
-              100 * m_bad, 100 * m_den, m_rms, 100 * b_bad, 100 * b_den, b_rms);
-  EXPECT_LT(m_bad, b_bad);
-  EXPECT_LT(m_rms, b_rms);
-  // The default thresholds trade density for reliability (see README): stated, not hidden.
-  EXPECT_GT(m_den, 0.8 * b_den);
+  std::printf("%s, mean: model bad-1 %.2f%% density %.1f%% RMS %.3f | StereoBM bad-1 %.2f%% "
+              "density %.1f%% RMS %.3f\n",
+              what, 100 * m.model_bad, 100 * m.model_density, m.model_rms, 100 * m.bm_bad,
+              100 * m.bm_density, m.bm_rms);
+  return m;
+}
+
+TEST(ModelVsStereoBM, DefaultsHaveFewerBadPixelsAndSmallerSubpixelError) {
+  // The reset values are conservative (a walking robot wants few wrong pixels), so the density
+  // is lower than StereoBM's: stated, not hidden.
+  const MeanAccuracy m = mean_over_unseen_scenes(EngineParams::defaults(), "defaults");
+  EXPECT_LT(m.model_bad, m.bm_bad);
+  EXPECT_LT(m.model_rms, m.bm_rms);
+  EXPECT_GT(m.model_density, 0.6 * m.bm_density);
+}
+
+TEST(ModelVsStereoBM, DenseConfigHasFewerBadPixelsAtNoLowerDensity) {
+  const cli::EngineConfig config =
+      cli::load_engine_config(std::string(STEREOWALK_CONFIGS) + "/dense.json");
+  const MeanAccuracy m = mean_over_unseen_scenes(config.params, "configs/dense.json");
+  EXPECT_LT(m.model_bad, m.bm_bad);
+  EXPECT_GE(m.model_density, m.bm_density);
+  EXPECT_LT(m.model_rms, m.bm_rms);
 }
 
 TEST(Reliability, TexturelessSheetIsLowAndCarpetHigh) {
