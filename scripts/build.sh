@@ -1,10 +1,16 @@
 #!/usr/bin/env bash
 # Configures (once) and builds one preset (default: release). Usage: scripts/build.sh [PRESET]
+# Quiet on success apart from compiler warnings; the full log on failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=${1:-release}
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
 if [ ! -f "build/$preset/build.ninja" ]; then
-  cmake --preset "$preset" >/dev/null
+  if ! cmake --preset "$preset" >"$log" 2>&1; then cat "$log"; exit 1; fi
 fi
-cmake --build --preset "$preset" -- -j"$(nproc)" | grep -v '^\[' || true
-test "${PIPESTATUS[0]}" -eq 0
+if ! cmake --build --preset "$preset" -- -j"$(nproc)" >"$log" 2>&1; then
+  cat "$log"
+  exit 1
+fi
+grep -E 'warning:' "$log" || true

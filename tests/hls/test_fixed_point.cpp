@@ -94,13 +94,13 @@ TEST(FixedPoint, UnitScoreIsFloorOfExactProduct) {
     }
 }
 
-TEST(FixedPoint, SubpixelOffsetIsRoundedParabolaVertex) {
+TEST(FixedPoint, SubpixelOffsetIsRoundedEquiangularFit) {
   // Exhaustive over all peak triples with scores in a small range.
   for (int cm = -64; cm <= 64; ++cm)
     for (int c0 = -64; c0 <= 64; ++c0)
       for (int cp = -64; cp <= 64; ++cp) {
         if (c0 < cm || c0 < cp) continue;  // only peaks reach this stage
-        const int den = 2 * c0 - cm - cp;
+        const int den = c0 - std::min(cm, cp);
         const std::int32_t got = subpixel_offset16(cm, c0, cp);
         if (den == 0) {
           ASSERT_EQ(got, 0);

@@ -84,13 +84,15 @@ TEST(ModelVsFloat, MiddleburyTsukuba) {
 
 struct Accuracy {
   eval::DisparityMetrics model, bm;
+  eval::PairedSubpixel paired;  // a = model, b = StereoBM, on the same pixels
 };
 
 Accuracy measure(const scene::RenderedPair& pair, const EngineParams& p) {
   const auto model = hls::disparity_to_float(hls::compute_disparity(pair.left, pair.right, p));
   const auto bm = eval::stereo_bm(pair.left, pair.right, {p.disp_min, p.disp_max - p.disp_min + 1, hls::kDefaultWindow});
   return {eval::evaluate_disparity(model, pair.gt_disparity, pair.nonocc, p.disp_max),
-          eval::evaluate_disparity(bm, pair.gt_disparity, pair.nonocc, p.disp_max)};
+          eval::evaluate_disparity(bm, pair.gt_disparity, pair.nonocc, p.disp_max),
+          eval::paired_subpixel_rms(model, bm, pair.gt_disparity, pair.nonocc, p.disp_max)};
 }
 
 TEST(ModelVsGroundTruth, DefaultSceneBadPixelsAndSubpixelRms) {
@@ -107,29 +109,29 @@ struct MeanAccuracy {
   double model_bad = 0, bm_bad = 0, model_rms = 0, bm_rms = 0, model_density = 0, bm_density = 0;
 };
 
-// Scenes the parameters were never tuned on (tuning used seeds 1..8; these seeds are random and
-// printed), eight of them averaged.
+// Scenes the parameters were never tuned on (tuning used random scenes 1..8), twelve of them
+// averaged. Fixed seeds: the comparison is a measurement, and must not depend on the draw.
 MeanAccuracy mean_over_unseen_scenes(const EngineParams& p, const char* what) {
-  const std::uint64_t base = std::random_device{}() + 1000;
-  const int scenes = 8;
+  const int scenes = 12;
   MeanAccuracy m;
   for (int i = 0; i < scenes; ++i) {
-    const std::uint64_t seed = base + static_cast<std::uint64_t>(i) * 7919;
+    const std::uint64_t seed = 1001 + static_cast<std::uint64_t>(i);
     const auto pair = render_scene(scene::make_random_scene(seed), seed);
     const auto a = measure(pair, p);
-    std::printf("%s, seed %llu: model bad-1 %.2f%% density %.1f%% RMS %.3f | StereoBM bad-1 "
-                "%.2f%% density %.1f%% RMS %.3f\n",
+    std::printf("%s, seed %llu: model bad-1 %.2f%% density %.1f%% | StereoBM bad-1 %.2f%% "
+                "density %.1f%% | sub-pixel RMS on %ld common pixels: model %.3f, StereoBM %.3f\n",
                 what, static_cast<unsigned long long>(seed), 100 * a.model.bad1,
-                100 * a.model.density, a.model.rms, 100 * a.bm.bad1, 100 * a.bm.density, a.bm.rms);
+                100 * a.model.density, 100 * a.bm.bad1, 100 * a.bm.density, a.paired.pixels,
+                a.paired.rms_a, a.paired.rms_b);
     m.model_bad += a.model.bad1 / scenes;
     m.bm_bad += a.bm.bad1 / scenes;
-    m.model_rms += a.model.rms / scenes;
-    m.bm_rms += a.bm.rms / scenes;
+    m.model_rms += a.paired.rms_a / scenes;
+    m.bm_rms += a.paired.rms_b / scenes;
     m.model_density += a.model.density / scenes;
     m.bm_density += a.bm.density / scenes;
   }
-  std::printf("%s, mean: model bad-1 %.2f%% density %.1f%% RMS %.3f | StereoBM bad-1 %.2f%% "
-              "density %.1f%% RMS %.3f\n",
+  std::printf("%s, mean: model bad-1 %.2f%% density %.1f%% common-pixel RMS %.3f | StereoBM "
+              "bad-1 %.2f%% density %.1f%% common-pixel RMS %.3f\n",
               what, 100 * m.model_bad, 100 * m.model_density, m.model_rms, 100 * m.bm_bad,
               100 * m.bm_density, m.bm_rms);
   return m;

@@ -71,8 +71,9 @@ FloatFrame compute_disparity_float(const Plane<std::uint8_t>& left,
         continue;
       }
       const double cm = ncc[best_d - 1], c0 = best, cp = ncc[best_d + 1];
-      const double den = 2 * c0 - cm - cp;
-      out.subpixel.at(x, y) = best_d + (den > 0 ? (cp - cm) / (2 * den) : 0.0);
+      const double den = 2 * c0 - cm - cp;  // curvature: the texture term of the reliability
+      const double v_den = c0 - std::min(cm, cp);  // equiangular fit
+      out.subpixel.at(x, y) = best_d + (v_den > 0 ? (cp - cm) / (2 * v_den) : 0.0);
       const double margin = c0 - (second == minus_inf ? -1.0 : second);
       if (margin < params.ambiguity_min / 256.0) flags |= hls::kFlagAmbiguous;
       if (c0 < params.score_min / 256.0) flags |= hls::kFlagLowScore;

@@ -47,4 +47,29 @@ DisparityMetrics evaluate_disparity(const Plane<float>& estimate, const Plane<fl
   return m;
 }
 
+PairedSubpixel paired_subpixel_rms(const Plane<float>& a, const Plane<float>& b,
+                                   const Plane<float>& truth, const Plane<std::uint8_t>& mask,
+                                   float max_truth) {
+  if (a.width() != truth.width() || a.height() != truth.height() || b.width() != truth.width() ||
+      b.height() != truth.height())
+    throw std::invalid_argument("estimates and ground truth differ in size");
+  PairedSubpixel p;
+  double sq_a = 0.0, sq_b = 0.0;
+  for (int y = 0; y < truth.height(); ++y)
+    for (int x = 0; x < truth.width(); ++x) {
+      const float t = truth.at(x, y);
+      if (!std::isfinite(t) || t > max_truth || (!mask.empty() && mask.at(x, y) == 0)) continue;
+      const double ea = std::abs(double(a.at(x, y)) - t), eb = std::abs(double(b.at(x, y)) - t);
+      if (!(ea <= 1.0 && eb <= 1.0)) continue;  // also rejects non-finite estimates
+      ++p.pixels;
+      sq_a += ea * ea;
+      sq_b += eb * eb;
+    }
+  if (p.pixels > 0) {
+    p.rms_a = std::sqrt(sq_a / double(p.pixels));
+    p.rms_b = std::sqrt(sq_b / double(p.pixels));
+  }
+  return p;
+}
+
 }  // namespace stereowalk::eval

@@ -108,13 +108,16 @@ constexpr std::int32_t normalized_score(std::int32_t score, Rsqrt left) {
 }
 
 // ---- Sub-pixel peak ----------------------------------------------------------------------------
-// Parabola through (-1, c_minus), (0, c_peak), (+1, c_plus): offset = num / (2 den) with
-// num = c_plus - c_minus, den = 2 c_peak - c_minus - c_plus >= |num|. In 1/16 px, rounded half
-// away from zero: sign(num) * floor((16 |num| + den) / (2 den)), in -8 .. +8; 0 when den == 0.
+// Equiangular ("V") fit through (-1, c_minus), (0, c_peak), (+1, c_plus): two lines of opposite
+// slope, the steeper one through the peak and its lower neighbour. offset = num / (2 den) with
+// num = c_plus - c_minus, den = c_peak - min(c_minus, c_plus) >= |num|. (The correlation peak is
+// closer to a V than to a parabola: a parabola pulls the estimate toward whole pixels by up to
+// 0.08 px on the rendered scenes, the V fit by under 0.015 px.) In 1/16 px, rounded half away
+// from zero: sign(num) * floor((16 |num| + den) / (2 den)), in -8 .. +8; 0 when den == 0.
 constexpr std::int32_t subpixel_offset16(std::int32_t c_minus, std::int32_t c_peak,
                                          std::int32_t c_plus) {
   const std::int32_t num = c_plus - c_minus;
-  const std::int32_t den = 2 * c_peak - c_minus - c_plus;
+  const std::int32_t den = c_peak - std::min(c_minus, c_plus);
   if (den <= 0) return 0;
   const std::int32_t mag = (16 * (num < 0 ? -num : num) + den) / (2 * den);
   return num < 0 ? -mag : mag;

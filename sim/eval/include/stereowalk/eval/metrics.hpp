@@ -25,4 +25,15 @@ DisparityMetrics evaluate_disparity(const Plane<float>& estimate, const Plane<fl
                                     const Plane<std::uint8_t>& mask = {},
                                     float max_truth = 1e30f);
 
+// Sub-pixel RMS of two estimates on the same pixels: those where both are within 1 px of the
+// truth (so that neither method's choice of pixels favours it).
+struct PairedSubpixel {
+  long pixels = 0;
+  double rms_a = 0.0;
+  double rms_b = 0.0;
+};
+PairedSubpixel paired_subpixel_rms(const Plane<float>& a, const Plane<float>& b,
+                                   const Plane<float>& truth, const Plane<std::uint8_t>& mask = {},
+                                   float max_truth = 1e30f);
+
 }  // namespace stereowalk::eval
