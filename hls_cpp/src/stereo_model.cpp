@@ -153,26 +153,23 @@ class RowBand {
  private:
   std::uint32_t* col_lr(int unit) { return col_lr_.data() + static_cast<std::size_t>(unit) * width_; }
 
-  // Adds (sign +1) or removes (sign -1) image row `y` from every column sum.
-  void accumulate_row(int y, int sign) {
+  // Adds image row `y` to every column sum.
+  void add_row(int y) {
     const std::uint8_t* l = left_.row(y);
     const std::uint8_t* r = right_.row(y);
-    const auto s = static_cast<std::uint32_t>(sign);  // two's complement: -1 subtracts
     for (int x = 0; x < width_; ++x) {
       const std::uint32_t lv = l[x], rv = r[x];
-      col_sum_l_[x] += s * lv;
-      col_sq_l_[x] += s * lv * lv;
-      col_sum_r_[x] += s * rv;
-      col_sq_r_[x] += s * rv * rv;
+      col_sum_l_[x] += lv;
+      col_sq_l_[x] += lv * lv;
+      col_sum_r_[x] += rv;
+      col_sq_r_[x] += rv * rv;
     }
     for (int u = 0; u < units_; ++u) {
       const int d = params_.disp_min + u;
-      std::uint32_t* __restrict c = col_lr(u);
+      std::uint32_t* __restrict c = col_lr(u) + d;
       const std::uint8_t* __restrict lr = l + d;
-      const std::uint8_t* __restrict rr = r;
       // Column x of unit d pairs left column x with right column x - d (x >= d).
-      for (int x = 0; x < width_ - d; ++x)
-        c[x + d] += s * (std::uint32_t{lr[x]} * std::uint32_t{rr[x]});
+      for (int x = 0; x < width_ - d; ++x) c[x] += std::uint32_t{lr[x]} * r[x];
     }
   }
 
@@ -182,7 +179,7 @@ class RowBand {
     std::fill(col_sum_r_.begin(), col_sum_r_.end(), 0u);
     std::fill(col_sq_r_.begin(), col_sq_r_.end(), 0u);
     std::fill(col_lr_.begin(), col_lr_.end(), 0u);
-    for (int j = y - kR; j <= y + kR; ++j) accumulate_row(j, +1);
+    for (int j = y - kR; j <= y + kR; ++j) add_row(j);
   }
 
   // The window moves down one row: row y + r enters every column sum, row y - r - 1 leaves.
@@ -240,11 +237,8 @@ class RowBand {
         const std::int32_t* __restrict mr = right_scale_.data();
         const int x_first = std::min(d + kR, x_end);
         std::fill(cur, cur + x_first, kNoPeak);
-        for (int x = x_first; x < x_end; ++x) {
-          std::uint32_t s = 0;
-          for (int i = -kR; i <= kR; ++i) s += c[x + i];
-          cur[x] = unit_score(window_covariance(kN, s, sl[x], sr[x - d]), mr[x - d]);
-        }
+        for (int x = x_first; x < x_end; ++x)
+          cur[x] = unit_score(window_covariance(kN, box(c, x), sl[x], sr[x - d]), mr[x - d]);
       } else {
         std::fill(score_cur_.begin(), score_cur_.end(), kNoPeak);  // scores at DISP_MAX + 1
       }
@@ -258,7 +252,6 @@ class RowBand {
       store(out, x, y, finish_pixel(peak, last_d, var_l_[x], texture_min_, params_));
     }
   }
-
 
   // Disparity d's score is a local maximum when it beats d - 1 and is not beaten by d + 1; the
   // best and second-best local maxima are kept (ties: the smaller disparity stays best).
