@@ -60,8 +60,13 @@ std::uint32_t texture_variance_threshold(int window, std::uint8_t texture_min) {
   return n * n * texture_min * texture_min;
 }
 
-PixelOut finish_pixel(const PeakSearch& peak, int last_d, std::uint32_t variance_l,
-                      std::uint32_t texture_variance_min, const EngineParams& params) {
+namespace {
+
+// The per-pixel stage; inlined into the row loop (it runs once per pixel of every frame).
+[[gnu::always_inline]] inline PixelOut finish_pixel_inline(const PeakSearch& peak, int last_d,
+                                                           std::uint32_t variance_l,
+                                                           std::uint32_t texture_variance_min,
+                                                           const EngineParams& params) {
   PixelOut out;
   if (last_d - params.disp_min < 2) {
     out.flags = kFlagBorder;
@@ -92,6 +97,13 @@ PixelOut finish_pixel(const PeakSearch& peak, int last_d, std::uint32_t variance
     out.reliability = std::min(texture_reliability(curvature, c_peak), ambiguity_reliability(margin));
   if (out.flags == 0 && out.reliability >= params.reliability_min) out.flags = kFlagValid;
   return out;
+}
+
+}  // namespace
+
+PixelOut finish_pixel(const PeakSearch& peak, int last_d, std::uint32_t variance_l,
+                      std::uint32_t texture_variance_min, const EngineParams& params) {
+  return finish_pixel_inline(peak, last_d, variance_l, texture_variance_min, params);
 }
 
 namespace {
@@ -249,7 +261,7 @@ class RowBand {
     for (int x = kR; x < x_end; ++x) {
       PeakSearch peak{best_[x], best_minus_[x], best_plus_[x], second_[x], best_d_[x]};
       const int last_d = std::min<int>(params_.disp_max, x - kR);
-      store(out, x, y, finish_pixel(peak, last_d, var_l_[x], texture_min_, params_));
+      store(out, x, y, finish_pixel_inline(peak, last_d, var_l_[x], texture_min_, params_));
     }
   }
 
