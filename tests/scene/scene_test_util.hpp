@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "stereowalk/hls/plane.hpp"
 #include "stereowalk/scene/camera_rig.hpp"
@@ -38,6 +39,28 @@ inline double sample_row(const Plane<std::uint8_t>& image, double x, int y) {
   const int x0 = std::min(static_cast<int>(std::floor(x)), image.width() - 2);
   const double t = x - x0;
   return (1.0 - t) * image.at(x0, y) + t * image.at(x0 + 1, y);
+}
+
+// The q-quantile (0..1) of a sample, by partial sort of a copy; 0 for an empty sample.
+inline double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto at = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), at, v.end());
+  return *at;
+}
+inline double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
+
+// Pixel (x, y) and its 7x3 neighbourhood are non-occluded with nearly the same true disparity:
+// away from depth edges, where a pixel's footprint mixes two surfaces differently in the views.
+template <typename Pair>
+bool on_smooth_surface(const Pair& pair, int x, int y) {
+  const float d = pair.gt_disparity.at(x, y);
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -3; dx <= 3; ++dx)
+      if (pair.nonocc.at(x + dx, y + dy) != 255 ||
+          !(std::abs(pair.gt_disparity.at(x + dx, y + dy) - d) < 0.5f))
+        return false;
+  return true;
 }
 
 }  // namespace stereowalk::scene::test

@@ -18,19 +18,9 @@ namespace {
 using test::sample_row;
 using test::test_seed;
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), middle, v.end());
-  return *middle;
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const auto at = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), at, v.end());
-  return *at;
-}
+using test::median;
+using test::on_smooth_surface;
+using test::quantile;
 
 TEST(Renderer, SameSeedSameImagesOtherSeedDifferent) {
   const std::uint64_t seed = test_seed(20240611);
@@ -103,15 +93,8 @@ TEST(Renderer, RightImageAtGroundTruthDisparityMatchesLeftAfterGainOffset) {
       for (int x = 3; x < rig.width - 3; ++x) {
         const float d = pair.gt_disparity.at(x, y);
         if (pair.nonocc.at(x, y) != 255 || !std::isfinite(d)) continue;
-        // Away from depth edges, where a pixel's footprint mixes two surfaces differently in
-        // the two views.
-        bool smooth = true;
-        for (int dy = -1; dy <= 1 && smooth; ++dy)
-          for (int dx = -3; dx <= 3 && smooth; ++dx)
-            smooth = pair.nonocc.at(x + dx, y + dy) == 255 &&
-                     std::abs(pair.gt_disparity.at(x + dx, y + dy) - d) < 0.5f;
         const double xr = x - static_cast<double>(d);
-        if (!smooth || xr < 0.0 || xr + 2.0 > rig.width - 1) continue;
+        if (!on_smooth_surface(pair, x, y) || xr < 0.0 || xr + 2.0 > rig.width - 1) continue;
         const double radiance_left = (pair.left.at(x, y) - sensor.left_offset) / sensor.left_gain;
         const double predicted = sensor.right_gain * radiance_left + sensor.right_offset;
         error.push_back(std::abs(sample_row(pair.right, xr, y) - predicted));
@@ -150,13 +133,8 @@ TEST(Renderer, RightImageMatchesLeftExactlyOnSmoothTexturesWithoutNoise) {
     for (int x = 3; x < rig.width - 3; ++x) {
       const float d = pair.gt_disparity.at(x, y);
       if (pair.nonocc.at(x, y) != 255 || !std::isfinite(d)) continue;
-      bool smooth = true;
-      for (int dy = -1; dy <= 1 && smooth; ++dy)
-        for (int dx = -3; dx <= 3 && smooth; ++dx)
-          smooth = pair.nonocc.at(x + dx, y + dy) == 255 &&
-                   std::abs(pair.gt_disparity.at(x + dx, y + dy) - d) < 0.5f;
       const double xr = x - static_cast<double>(d);
-      if (!smooth || xr < 0.0 || xr + 2.0 > rig.width - 1) continue;
+      if (!on_smooth_surface(pair, x, y) || xr < 0.0 || xr + 2.0 > rig.width - 1) continue;
       const double predicted = sensor.right_gain * pair.left.at(x, y) + sensor.right_offset;
       error.push_back(std::abs(sample_row(pair.right, xr, y) - predicted));
     }

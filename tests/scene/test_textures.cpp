@@ -15,12 +15,7 @@ namespace {
 using test::surface_at;
 using test::test_seed;
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), middle, v.end());
-  return *middle;
-}
+using test::median;
 
 // Variance of the 5x5 window around (x, y).
 double local_variance(const Plane<std::uint8_t>& image, int x, int y) {
