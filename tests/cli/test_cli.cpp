@@ -10,6 +10,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "stereowalk/io/image_io.hpp"
 
@@ -107,6 +108,29 @@ TEST_F(CliTest, MinReliabilityZeroKeepsEveryComputedPixel) {
   ASSERT_EQ(all.status, 0) << all.out;
   EXPECT_GT(nlohmann::json::parse(all.out)["valid_fraction"].get<double>(),
             nlohmann::json::parse(strict.out)["valid_fraction"].get<double>());
+}
+
+TEST_F(CliTest, MatchReadsColourPpmAndJpeg) {
+  // Colour PPM (tsukuba) becomes luma; a JPEG copy of it gives nearly the same disparity.
+  const fs::path data = fs::path(STEREOWALK_TEST_DATA) / "middlebury/tsukuba";
+  for (const char* side : {"left", "right"}) {
+    const cv::Mat colour = cv::imread((data / (std::string(side) + ".ppm")).string());
+    ASSERT_FALSE(colour.empty());
+    ASSERT_TRUE(cv::imwrite((dir_ / (std::string(side) + ".jpg")).string(), colour,
+                            {cv::IMWRITE_JPEG_QUALITY, 95}));
+  }
+  const CmdResult ppm = run("match " + (data / "left.ppm").string() + " " +
+                            (data / "right.ppm").string() + " --out " + (dir_ / "p").string() +
+                            " --json");
+  const CmdResult jpg = run("match " + (dir_ / "left.jpg").string() + " " +
+                            (dir_ / "right.jpg").string() + " --out " + (dir_ / "j").string() +
+                            " --json");
+  ASSERT_EQ(ppm.status, 0) << ppm.out;
+  ASSERT_EQ(jpg.status, 0) << jpg.out;
+  const auto a = nlohmann::json::parse(ppm.out), b = nlohmann::json::parse(jpg.out);
+  EXPECT_EQ(a["width"], 384);
+  EXPECT_EQ(b["height"], 288);
+  EXPECT_NEAR(a["valid_fraction"].get<double>(), b["valid_fraction"].get<double>(), 0.05);
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
