@@ -1,0 +1,49 @@
+# The RTL of the stereo engine (issue 3), first slice: the per-pixel arithmetic blocks.
+#
+# hls_cpp/tools/gen_hw_tables turns fixed_point.hpp into the Verilog view of the formats and the
+# rsqrt table, at build time, into ${STEREOWALK_HW_TABLES_DIR}:
+#   stereo_fixed_point.vh    localparams, `include'd inside every module (-I this dir)
+#   stereo_rsqrt_lut.memh    the table, path given to the LutFile parameter
+# Custom commands that read them DEPEND on ${STEREOWALK_HW_TABLES} and their targets
+# add_dependencies(... stereowalk_hw_tables). Verilator testbenches live in tests/rtl/.
+
+set(_hw_dir ${CMAKE_BINARY_DIR}/rtl/generated)
+set(_hw_outputs ${_hw_dir}/stereo_fixed_point.vh ${_hw_dir}/stereo_rsqrt_lut.memh)
+set(_hw_tool_source ${PROJECT_SOURCE_DIR}/hls_cpp/tools/gen_hw_tables.cpp)
+
+add_executable(gen_hw_tables ${_hw_tool_source})
+target_link_libraries(gen_hw_tables PRIVATE stereowalk_hls stereowalk_warnings)
+
+add_custom_command(
+  OUTPUT ${_hw_outputs}
+  COMMAND gen_hw_tables ${_hw_dir}
+  DEPENDS gen_hw_tables
+  COMMENT "Generating the RTL's fixed-point include and rsqrt table from fixed_point.hpp"
+  VERBATIM)
+add_custom_target(stereowalk_hw_tables ALL DEPENDS ${_hw_outputs})
+
+# verilate() runs Verilator once at configure time already, before anything is built, so the
+# first configure also generates the files (same tool, compiled by try_run; it needs only the
+# header-only fixed_point.hpp). The build-time command above keeps them up to date.
+if(NOT EXISTS ${_hw_dir}/stereo_fixed_point.vh OR NOT EXISTS ${_hw_dir}/stereo_rsqrt_lut.memh)
+  try_run(_hw_run _hw_compiled
+    SOURCES ${_hw_tool_source}
+    CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${PROJECT_SOURCE_DIR}/hls_cpp/include"
+    CXX_STANDARD 20
+    CXX_STANDARD_REQUIRED ON
+    COMPILE_OUTPUT_VARIABLE _hw_compile_log
+    RUN_OUTPUT_VARIABLE _hw_run_log
+    ARGS ${_hw_dir})
+  if(NOT _hw_compiled OR NOT _hw_run EQUAL 0)
+    message(FATAL_ERROR "rtl: cannot bootstrap gen_hw_tables:\n${_hw_compile_log}\n${_hw_run_log}")
+  endif()
+endif()
+
+set(STEREOWALK_HW_TABLES_DIR ${_hw_dir}
+    CACHE INTERNAL "Directory of the generated stereo_fixed_point.vh and stereo_rsqrt_lut.memh")
+set(STEREOWALK_HW_TABLES ${_hw_outputs} CACHE INTERNAL "The generated RTL include and table")
+set(STEREOWALK_RTL_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "RTL sources and lint.vlt")
+
+# Verilator (Debian's package ships its CMake config in /usr/share/verilator): verilate() for
+# the testbenches in tests/rtl/.
+find_package(verilator REQUIRED HINTS $ENV{VERILATOR_ROOT} /usr/share/verilator)
