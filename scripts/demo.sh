@@ -10,4 +10,4 @@ bin=build/release/sim/cli/stereowalk
 "$bin" match "$out/scene/left.png" "$out/scene/right.png" --out "$out/match" \
   --ground-truth "$out/scene/gt_disparity.pfm"
 echo "demo: scene (left.png, right.png, gt_disparity.pfm, nonocc.png, camera.yaml) in $out/scene"
-echo "demo: engine output (disparity.pfm, disparity.png, reliability.png, flags.png) in $out/match"
+echo "demo: engine output (disparity.pfm, disparity.png, reliability.png, flags.png, overview.png) in $out/match"
