@@ -2,6 +2,8 @@
 // allows.
 #include <gtest/gtest.h>
 
+#include "../common/test_seed.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -56,7 +58,7 @@ TEST(FixedPoint, ScoreOfPerfectMatchIsOne) {
 }
 
 TEST(FixedPoint, NormalizedScoreMatchesNccWithinStatedBound) {
-  const std::uint64_t seed = std::random_device{}();
+  const std::uint64_t seed = test::test_seed(std::random_device{}());
   std::mt19937_64 rng(seed);
   SCOPED_TRACE("seed " + std::to_string(seed));
   std::uniform_int_distribution<std::uint32_t> var_dist(1, (1u << 30) - 1);

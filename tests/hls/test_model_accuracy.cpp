@@ -2,6 +2,8 @@
 // scenes, and against OpenCV's StereoBM on scenes it has never seen.
 #include <gtest/gtest.h>
 
+#include "../common/test_seed.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -71,8 +73,7 @@ TEST(ModelVsFloat, DefaultScene) {
 }
 
 TEST(ModelVsFloat, RandomScene) {
-  const std::uint64_t seed = std::random_device{}();
-  std::printf("random scene seed %llu\n", static_cast<unsigned long long>(seed));
+  const std::uint64_t seed = test::test_seed(std::random_device{}());
   const auto pair = render_scene(scene::make_random_scene(seed), seed);
   expect_close_to_float(pair.left, pair.right, "random scene " + std::to_string(seed));
 }

@@ -1,6 +1,8 @@
 // The fast model against its direct (brute-force) twin, bit for bit, and the model's contracts.
 #include <gtest/gtest.h>
 
+#include "../common/test_seed.hpp"
+
 #include <random>
 #include <stdexcept>
 
@@ -60,7 +62,7 @@ class FastEqualsDirect : public ::testing::TestWithParam<int> {};
 
 TEST_P(FastEqualsDirect, OnSyntheticPairsWithRandomParameters) {
   const int window = GetParam();
-  const std::uint64_t seed = std::random_device{}();
+  const std::uint64_t seed = test::test_seed(std::random_device{}());
   SCOPED_TRACE("seed " + std::to_string(seed) + ", window " + std::to_string(window));
   std::mt19937_64 rng(seed);
   for (int trial = 0; trial < 3; ++trial) {

@@ -10,6 +10,8 @@
 
 #include <verilated.h>
 
+#include "../common/test_seed.hpp"
+
 #include "stereowalk/hls/fixed_point.hpp"
 
 namespace stereowalk::rtl_test {
@@ -32,13 +34,7 @@ constexpr int rsqrt_exponent_bits() {
   return n;
 }
 
-inline std::uint64_t test_seed(std::uint64_t fallback) {
-  std::uint64_t seed = fallback;
-  if (const char* env = std::getenv("STEREOWALK_TEST_SEED"); env != nullptr && *env != '\0')
-    seed = std::stoull(env, nullptr, 0);
-  std::cout << "seed " << seed << " (override with STEREOWALK_TEST_SEED)\n";
-  return seed;
-}
+using stereowalk::test::test_seed;
 
 // Owns the context and the model; clock() is one rising edge (inputs set before it are sampled
 // at that edge, registered outputs read after it), then the falling edge.

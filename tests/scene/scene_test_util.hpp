@@ -10,21 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "../common/test_seed.hpp"
 #include "stereowalk/hls/plane.hpp"
 #include "stereowalk/scene/camera_rig.hpp"
 #include "stereowalk/scene/world.hpp"
 
 namespace stereowalk::scene::test {
 
-// The seed of a randomized test: STEREOWALK_TEST_SEED if set, else `fallback`; always printed
-// so a failure can be repeated.
-inline std::uint64_t test_seed(std::uint64_t fallback) {
-  std::uint64_t seed = fallback;
-  if (const char* env = std::getenv("STEREOWALK_TEST_SEED")) seed = std::stoull(env);
-  std::printf("seed = %llu (set STEREOWALK_TEST_SEED to repeat)\n",
-              static_cast<unsigned long long>(seed));
-  return seed;
-}
+using stereowalk::test::test_seed;
 
 // The surface at the centre of left pixel (x, y), if any.
 inline std::optional<SurfaceHit> surface_at(const RayCaster& caster, const CameraRig& rig,
