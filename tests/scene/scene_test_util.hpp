@@ -56,4 +56,17 @@ bool on_smooth_surface(const Pair& pair, int x, int y) {
   return true;
 }
 
+// Where left pixel (x, y) lands in the right image (x - true disparity), for a photo-consistency
+// check: only on a smooth non-occluded surface and with room for linear interpolation (and a
+// shift of 2 px) inside the row; nullopt otherwise.
+template <typename Pair>
+std::optional<double> right_x_on_smooth_surface(const Pair& pair, int x, int y) {
+  const float d = pair.gt_disparity.at(x, y);
+  if (pair.nonocc.at(x, y) != 255 || !std::isfinite(d) || !on_smooth_surface(pair, x, y))
+    return std::nullopt;
+  const double xr = x - static_cast<double>(d);
+  if (xr < 0.0 || xr + 2.0 > pair.right.width() - 1) return std::nullopt;
+  return xr;
+}
+
 }  // namespace stereowalk::scene::test

@@ -19,7 +19,7 @@ using test::sample_row;
 using test::test_seed;
 
 using test::median;
-using test::on_smooth_surface;
+using test::right_x_on_smooth_surface;
 using test::quantile;
 
 TEST(Renderer, SameSeedSameImagesOtherSeedDifferent) {
@@ -91,10 +91,9 @@ TEST(Renderer, RightImageAtGroundTruthDisparityMatchesLeftAfterGainOffset) {
     std::vector<double> error_off_by_two;  // the same with a wrong disparity, for scale
     for (int y = 1; y < rig.height - 1; ++y)
       for (int x = 3; x < rig.width - 3; ++x) {
-        const float d = pair.gt_disparity.at(x, y);
-        if (pair.nonocc.at(x, y) != 255 || !std::isfinite(d)) continue;
-        const double xr = x - static_cast<double>(d);
-        if (!on_smooth_surface(pair, x, y) || xr < 0.0 || xr + 2.0 > rig.width - 1) continue;
+        const auto right_x = right_x_on_smooth_surface(pair, x, y);
+        if (!right_x) continue;
+        const double xr = *right_x;
         const double radiance_left = (pair.left.at(x, y) - sensor.left_offset) / sensor.left_gain;
         const double predicted = sensor.right_gain * radiance_left + sensor.right_offset;
         error.push_back(std::abs(sample_row(pair.right, xr, y) - predicted));
@@ -131,10 +130,9 @@ TEST(Renderer, RightImageMatchesLeftExactlyOnSmoothTexturesWithoutNoise) {
   std::vector<double> error;
   for (int y = 1; y < rig.height - 1; ++y)
     for (int x = 3; x < rig.width - 3; ++x) {
-      const float d = pair.gt_disparity.at(x, y);
-      if (pair.nonocc.at(x, y) != 255 || !std::isfinite(d)) continue;
-      const double xr = x - static_cast<double>(d);
-      if (!on_smooth_surface(pair, x, y) || xr < 0.0 || xr + 2.0 > rig.width - 1) continue;
+      const auto right_x = right_x_on_smooth_surface(pair, x, y);
+      if (!right_x) continue;
+      const double xr = *right_x;
       const double predicted = sensor.right_gain * pair.left.at(x, y) + sensor.right_offset;
       error.push_back(std::abs(sample_row(pair.right, xr, y) - predicted));
     }
