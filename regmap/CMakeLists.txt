@@ -8,6 +8,10 @@
 #   Verilog: -I${STEREOWALK_REGMAP_VERILOG_DIR}, `include "stereo_regs.vh" inside the module; a
 #            custom command that reads it should DEPEND on ${STEREOWALK_REGMAP_VERILOG_HEADER}
 #            and its target add_dependencies(... stereowalk_regmap_gen).
+#   RTL:     the register block ${STEREOWALK_REGS_SV} (module stereo_regs) and a second copy of
+#            stereo_regs.vh (${STEREOWALK_REGS_VH}) land in the RTL's generated directory
+#            ${CMAKE_BINARY_DIR}/rtl/generated (STEREOWALK_HW_TABLES_DIR, the -I and -y of the
+#            RTL's Verilator runs and of scripts/lint.sh); target stereowalk_regs_rtl.
 
 if(NOT Python3_EXECUTABLE)
   find_package(Python3 3.11 REQUIRED COMPONENTS Interpreter)
@@ -52,3 +56,36 @@ set(STEREOWALK_REGMAP_VERILOG_HEADER ${_regmap_dir}/stereo_regs.vh
     CACHE INTERNAL "The generated stereo_regs.vh")
 set(STEREOWALK_REGMAP_MARKDOWN ${_regmap_dir}/registers.md
     CACHE INTERNAL "The generated registers.md (docs/registers.md must equal it)")
+
+# ---- The register block RTL (stereo_regs.sv) ----------------------------------------------------
+# Into the RTL's generated directory, next to stereo_fixed_point.vh. rtl/ is configured after
+# regmap/, so the path is spelled here; tests/rtl checks that it is STEREOWALK_HW_TABLES_DIR.
+set(_regs_rtl_dir ${CMAKE_BINARY_DIR}/rtl/generated)
+set(_regs_rtl_sv ${_regs_rtl_dir}/stereo_regs.sv)
+set(_regs_rtl_vh ${_regs_rtl_dir}/stereo_regs.vh)
+set(_regs_rtl_command ${Python3_EXECUTABLE} ${_regmap_gen} ${_regmap_map}
+    --rtl ${_regs_rtl_sv} --verilog ${_regs_rtl_vh})
+
+add_custom_command(
+  OUTPUT ${_regs_rtl_sv} ${_regs_rtl_vh}
+  COMMAND ${_regs_rtl_command}
+  DEPENDS ${_regmap_map} ${_regmap_gen}
+  COMMENT "Generating the register block stereo_regs.sv from stereo_regs.toml"
+  VERBATIM)
+add_custom_target(stereowalk_regs_rtl ALL DEPENDS ${_regs_rtl_sv} ${_regs_rtl_vh})
+
+# verilate() runs Verilator at configure time already: generate the files now too when they are
+# missing or older than the map (python-stdlib only, nothing to build first).
+if(NOT EXISTS ${_regs_rtl_sv} OR NOT EXISTS ${_regs_rtl_vh}
+   OR ${_regmap_map} IS_NEWER_THAN ${_regs_rtl_sv} OR ${_regmap_gen} IS_NEWER_THAN ${_regs_rtl_sv})
+  execute_process(COMMAND ${_regs_rtl_command}
+                  RESULT_VARIABLE _regs_rtl_result ERROR_VARIABLE _regs_rtl_error)
+  if(NOT _regs_rtl_result EQUAL 0)
+    message(FATAL_ERROR "regmap: cannot generate ${_regs_rtl_sv}:\n${_regs_rtl_error}")
+  endif()
+endif()
+
+set(STEREOWALK_REGS_SV ${_regs_rtl_sv}
+    CACHE INTERNAL "The generated register block stereo_regs.sv (module stereo_regs)")
+set(STEREOWALK_REGS_VH ${_regs_rtl_vh}
+    CACHE INTERNAL "The copy of stereo_regs.vh in the RTL's generated directory")

@@ -3,11 +3,13 @@
 
 Reads the register map (stereo_regs.toml), validates it, and writes any of:
   --verilog  stereo_regs.vh   localparams, to be `include'd inside a module
+  --rtl      stereo_regs.sv   the register block (module stereo_regs) for the 8-bit bus
   --c        stereo_regs.h    C99 macros for the 8051 firmware (SDCC) and gcc
   --cpp      stereo_regs.hpp  C++17 constexpr tables, namespace stereowalk::regmap
   --markdown registers.md     the register table for docs/
 
-Usage: gen_regmap.py MAP.toml [--verilog OUT.vh] [--c OUT.h] [--cpp OUT.hpp] [--markdown OUT.md]
+Usage: gen_regmap.py MAP.toml [--verilog OUT.vh] [--rtl OUT.sv] [--c OUT.h] [--cpp OUT.hpp]
+                              [--markdown OUT.md]
 With no output option the map is only validated. On any error nothing is written, every problem
 is printed on stderr (naming the register and field), and the exit status is 1.
 
@@ -21,6 +23,7 @@ import os
 import re
 import sys
 import tempfile
+import textwrap
 from dataclasses import dataclass, field as dc_field
 
 if sys.version_info < (3, 11):
@@ -33,6 +36,9 @@ GENERATOR = "gen_regmap.py"
 DATA_BITS = 8          # the bus: 8-bit address, 8-bit data
 ADDRESS_MAX = 0xFF
 ACCESS_KINDS = ("rw", "ro", "w1p")
+# Where an ro field's value comes from: an input port of the register block, or the map itself
+# (the reset value, no port: ID, VERSION).
+SOURCE_KINDS = ("hw", "const")
 CPP_ACCESS = {"rw": "Access::kReadWrite", "ro": "Access::kReadOnly", "w1p": "Access::kWrite1Pulse"}
 NAME_RE = re.compile(r"[A-Z][A-Z0-9]*(?:_[A-Z0-9]+)*")
 BLOCK_NAME_RE = re.compile(r"[a-z][a-z0-9]*(?:_[a-z0-9]+)*")
@@ -40,7 +46,8 @@ BLOCK_NAME_RE = re.compile(r"[a-z][a-z0-9]*(?:_[a-z0-9]+)*")
 TOP_KEYS = {"block", "register"}
 BLOCK_KEYS = {"name", "description", "id", "version"}
 REGISTER_KEYS = {"name", "address", "description", "field"}
-FIELD_KEYS = {"name", "lsb", "width", "access", "reset", "min", "max", "shadowed", "description"}
+FIELD_KEYS = {"name", "lsb", "width", "access", "reset", "min", "max", "shadowed", "source",
+              "description"}
 
 
 class MapError(Exception):
@@ -62,6 +69,7 @@ class Field:
     min: int
     max: int
     shadowed: bool
+    source: str  # ro fields: "hw" or "const"; "" for rw and w1p
     description: str
 
     @property
@@ -85,6 +93,18 @@ class Field:
     @property
     def writable(self) -> bool:
         return self.access in ("rw", "w1p")
+
+    @property
+    def constant(self) -> bool:
+        """An ro field fixed by the map: reads its reset value, no hardware input."""
+        return self.source == "const"
+
+    @property
+    def port(self) -> str:
+        """The register block's port: <key>_o (rw, w1p), <key>_i (ro from hardware), none."""
+        if self.access == "ro":
+            return "" if self.constant else f"{snake_key(self)}_i"
+        return f"{snake_key(self)}_o"
 
 
 @dataclass
@@ -292,6 +312,20 @@ def load(path: str) -> Block:
             if not isinstance(shadowed, bool):
                 err(fwhere, f"'shadowed' must be true or false, got {shadowed!r}")
                 shadowed = False
+            field_source = ""
+            if "source" in f_tbl:
+                raw_source = get_str(fwhere, f_tbl, "source")
+                if raw_source is not None and raw_source not in SOURCE_KINDS:
+                    err(fwhere, f"unknown source {raw_source!r} (allowed: "
+                                f"{', '.join(SOURCE_KINDS)})")
+                elif raw_source is not None and access is not None and access != "ro":
+                    err(fwhere, f"'source' applies to ro fields only (this one is {access})")
+                elif raw_source is not None:
+                    field_source = raw_source
+            elif access == "ro":
+                field_source = "hw"
+            if shadowed and access is not None and access != "rw":
+                err(fwhere, f"only rw fields can be shadowed (this one is {access})")
             fdesc = _text(get_str(fwhere, f_tbl, "description", "") or "")
 
             # Values: each must fit the width; defaults span the whole width.
@@ -315,7 +349,7 @@ def load(path: str) -> Block:
 
             if None not in (fname, lsb, width, access, reset, lo, hi) and bits_ok:
                 reg.fields.append(Field(reg, fname, lsb, width, access, reset, lo, hi, shadowed,
-                                        fdesc))
+                                        field_source, fdesc))
         reg.fields.sort(key=lambda f: f.lsb)
         registers.append(reg)
 
@@ -343,13 +377,29 @@ def snake_key(f: Field) -> str:
     return f.stem.lower()
 
 
+# The register block's ports and signals that do not belong to a field (see gen_rtl).
+RTL_FIXED_NAMES = ("clk_i", "rst_ni", "bus_wr_i", "bus_rd_i", "bus_addr_i", "bus_wdata_i",
+                   "bus_rdata_o", "commit_i", "params_pending_o", "bus_rdata_d", "bus_rdata_q",
+                   "params_pending_q", "shadow_write", "unused_inputs")
+
+
+def rtl_module_name(block: Block) -> str:
+    return f"{block.name}_regs"
+
+
+def rtl_storage(f: Field) -> str:
+    """The flip-flops of an rw or w1p field."""
+    return f"{snake_key(f)}_q"
+
+
 def _check_identifiers(block: Block, problems: list[str]) -> None:
     """Distinct names in the map may still generate the same identifier (register A_B field C
     and register A field B_C both give A_B_C); each output language is checked on its own."""
     p = block.prefix
     spaces: dict[str, dict[str, str]] = {
-        "Verilog": {f"{p}_BLOCK_ID": "the block id", f"{p}_BLOCK_VERSION": "the block version",
-                    f"{p}_REGS_VH": "the include guard"},
+        "Verilog": {f"{p}_BLOCK_ID": "the block id", f"{p}_BLOCK_VERSION": "the block version"},
+        "RTL": {n: "a fixed port or signal of the register block"
+                for n in RTL_FIXED_NAMES + (rtl_module_name(block),)},
         "C": {f"{p}_BLOCK_ID": "the block id", f"{p}_BLOCK_VERSION": "the block version",
               f"{p}_REG_COUNT": "the register count", f"{p}_REGS_H": "the include guard",
               f"{p}_REG_IS_WRITABLE": "a macro", f"{p}_REG_IS_SHADOWED": "a macro"},
@@ -381,6 +431,10 @@ def _check_identifiers(block: Block, problems: list[str]) -> None:
                 claim("C", f"{p}_{f.stem}_{suffix}", owner)
             claim("C++", cpp_name(f), owner)
             claim("find_field", snake_key(f), owner)
+            if f.port:
+                claim("RTL", f.port, owner)
+            if f.writable:
+                claim("RTL", rtl_storage(f), owner)
     for (owner, other), examples in clashes.items():
         problems.append(f"{owner}: its {', '.join(examples)} collide{'s' * (len(examples) == 1)} "
                         f"with {other}")
@@ -421,7 +475,7 @@ def bits(f: Field) -> str:
 
 
 def field_summary(f: Field) -> str:
-    parts = [bits(f), f.access, f"reset {f.reset}"]
+    parts = [bits(f), f.access] + (["const"] if f.constant else []) + [f"reset {f.reset}"]
     if f.writable:
         parts.append(f"range {f.min}..{f.max}")
     if f.shadowed:
@@ -458,18 +512,15 @@ def address_condition(addresses: list[int], arg: str) -> str:
 
 def gen_verilog(block: Block) -> str:
     p = block.prefix
-    guard = f"{p}_REGS_VH"
     out = [
         f"// {banner(block)}",
-        f"// {comment_text(block.description)}" if block.description else None,
+        f"// Block {block.name}: {comment_text(block.description)}" if block.description else None,
         "//",
-        "// localparams only: `include this file inside the module that needs them. The include",
-        "// guard makes a second `include in the same compilation unit a no-op; to use the",
-        f"// parameters in more than one module of one compilation unit, `undef {guard} before",
-        "// each `include (or include it in a package or a wrapper module).",
+        "// localparams only and no include guard: `include this file inside the body of every",
+        "// module that needs them (several modules of one compilation unit each include it).",
         "// _LSB and _WIDTH are integers; _ADDR, _RESET, _MIN and _MAX are sized literals.",
-        f"`ifndef {guard}",
-        f"`define {guard}",
+        "// A module uses only some of them (a lint.vlt waiver does not reach an include):",
+        "// verilator lint_off UNUSEDPARAM",
         "",
         f"localparam [7:0] {p}_BLOCK_ID = 8'h{block.id:02X};",
         f"localparam [7:0] {p}_BLOCK_VERSION = 8'h{block.version:02X};",
@@ -491,7 +542,255 @@ def gen_verilog(block: Block) -> str:
             for suffix, v in (("RESET", f.reset), ("MIN", f.min), ("MAX", f.max)):
                 digits = (f.width + 3) // 4
                 out.append(f"localparam {rng} {n}_{suffix} = {f.width}'h{v:0{digits}X};")
-    out += ["", f"`endif  // {guard}", ""]
+    out += ["", "// verilator lint_on UNUSEDPARAM", ""]
+    return "\n".join(line for line in out if line is not None)
+
+
+# ------------------------------------------------------------------------------------------------
+# Register block RTL
+
+
+def address_runs(addresses: list[int]) -> list[tuple[int, int]]:
+    runs: list[list[int]] = []
+    for a in sorted(addresses):
+        if runs and a == runs[-1][1] + 1:
+            runs[-1][1] = a
+        else:
+            runs.append([a, a])
+    return [(lo, hi) for lo, hi in runs]
+
+
+def wrap_comment(text: str, first: str, rest: str) -> list[str]:
+    """A comment wrapped at 99 columns (prefixes include the //)."""
+    return textwrap.wrap(text, width=99, initial_indent=first, subsequent_indent=rest,
+                         break_long_words=False, break_on_hyphens=False)
+
+
+def verilog_address_condition(addresses: list[int], arg: str) -> str:
+    terms = []
+    for lo, hi in address_runs(addresses):
+        if lo == hi:
+            terms.append(f"{arg} == 8'h{lo:02X}")
+        elif lo == 0:  # never below 0; Verilator -Wall would flag the constant comparison
+            terms.append(f"{arg} <= 8'h{hi:02X}")
+        elif hi == ADDRESS_MAX:
+            terms.append(f"{arg} >= 8'h{lo:02X}")
+        else:
+            terms.append(f"{arg} >= 8'h{lo:02X} && {arg} <= 8'h{hi:02X}")
+    if len(terms) == 1:
+        return terms[0]
+    return " || ".join(f"({t})" if "&&" in t else t for t in terms)
+
+
+def sv_type(width: int) -> str:
+    return "logic" if width == 1 else f"logic [{width - 1}:0]"
+
+
+def sv_literal(width: int, value: int) -> str:
+    return f"{width}'h{value:0{(width + 3) // 4}X}"
+
+
+def sv_slice(name: str, f: Field) -> str:
+    return f"{name}[{f.lsb}]" if f.width == 1 else f"{name}[{f.msb}:{f.lsb}]"
+
+
+def section(title: str) -> str:
+    head = f"  // ---- {title} "
+    return head + "-" * max(4, 99 - len(head))
+
+
+def gen_rtl(block: Block) -> str:
+    module = rtl_module_name(block)
+    fields = block.fields
+    stored = [f for f in fields if f.writable]
+    pulses = [f for f in fields if f.access == "w1p"]
+    shadowed = [r.address for r in block.registers if any(f.shadowed for f in r.fields)]
+    written_bits = {b for f in stored for b in range(f.lsb, f.msb + 1)}
+    unused = ["bus_rd_i"]
+    if not shadowed:
+        unused.append("commit_i")
+    if not stored:
+        unused += ["bus_wr_i", "bus_wdata_i"]
+    else:
+        unused += [f"bus_wdata_i[{b}]" for b in range(DATA_BITS) if b not in written_bits]
+    decl_width = max(len(sv_type(f.width)) for f in fields if f.port)
+    decl_width = max(decl_width, len("logic [7:0]"))
+
+    def port(direction: str, kind: str, name: str) -> str:
+        return f"  {direction:<6} {kind:<{decl_width}} {name}"
+
+    out = [
+        f"// {banner(block)}",
+        f"// Block {block.name}: {comment_text(block.description)}" if block.description else None,
+        "//",
+        "// The register block on the 8-bit register bus (bus_* already synchronous to clk_i,",
+        "// single-cycle strobes; stereo_mcu_bus turns the 8051's strobes into them).",
+        "// - Reads: bus_rdata_o is registered; every clock it takes the value of the register at",
+        "//   bus_addr_i (unmapped addresses, w1p fields and bits without a field read 0). bus_rd_i",
+        "//   has no side effect here.",
+        "// - Writes (bus_wr_i): rw and w1p fields take the written bits (no range check here: the",
+        "//   engine checks the shadowed set when it takes it). Writes to ro fields and unmapped",
+        "//   addresses are ignored.",
+        "// - Ports, one per field, named <register>_<field> (or <register> for a register's only",
+        "//   field of the same name): rw fields output the value last written (the software view;",
+        "//   the engine latches the shadowed ones at commit_i), a w1p field's output is high for",
+        "//   the one cycle after a write of 1, ro fields driven by the hardware are inputs, ro",
+        "//   constants of the map have no port.",
+        "// - params_pending_o: set by a write to a register with a shadowed field, cleared by",
+        "//   commit_i (one cycle at a frame start); a write in the commit_i cycle keeps it set.",
+        "// Reset (rst_ni low, asynchronous): the map's reset values.",
+        "//",
+        "// Register map:",
+    ]
+    for r in block.registers:
+        out += wrap_comment(f"0x{r.address:02X} {r.name}" +
+                            (f": {comment_text(r.description)}" if r.description else ""),
+                            "//   ", "//          ")
+        for f in r.fields:
+            label = f"{f.name} " if not f.whole or len(r.fields) > 1 else ""
+            target = f"-> {f.port}" if f.port else "(no port)"
+            out.append(f"//     {label}{bits(f)} {f.access}{' const' if f.constant else ''}"
+                       f"{' shadowed' if f.shadowed else ''}, reset {f.reset} {target}")
+    ports = [
+        (port("input", "logic", "clk_i"), None),
+        (port("input", "logic", "rst_ni"), None),
+        (None, "register bus, synchronous to clk_i: single-cycle strobes"),
+        (port("input", "logic", "bus_wr_i"), None),
+        (port("input", "logic", "bus_rd_i"), None),
+        (port("input", "logic [7:0]", "bus_addr_i"), None),
+        (port("input", "logic [7:0]", "bus_wdata_i"), None),
+        (port("output", "logic [7:0]", "bus_rdata_o"), None),
+        (None, "one cycle at a frame start (the engine takes the shadowed values then)"),
+        (port("input", "logic", "commit_i"), None),
+        (None, "a shadowed register was written since the last commit_i"),
+        (port("output", "logic", "params_pending_o"), None),
+    ]
+    for r in block.registers:
+        with_port = [f for f in r.fields if f.port]
+        if not with_port:
+            continue
+        ports.append((None, f"0x{r.address:02X} {r.name}"))
+        for f in with_port:
+            direction = "input" if f.access == "ro" else "output"
+            ports.append((port(direction, sv_type(f.width), f.port), None))
+    out.append(f"module {module} (")
+    last = max(i for i, (decl, _) in enumerate(ports) if decl)
+    for i, (decl, comment) in enumerate(ports):
+        out.append(f"  // {comment}" if decl is None else decl + ("" if i == last else ","))
+    out.append(");")
+
+    if stored:
+        out += ["", section("rw and w1p fields")]
+        width = max(len(sv_type(f.width)) for f in stored)
+        for f in stored:
+            out.append(f"  {sv_type(f.width):<{width}} {rtl_storage(f)};")
+        out += [
+            "",
+            "  always_ff @(posedge clk_i or negedge rst_ni) begin",
+            "    if (!rst_ni) begin",
+        ]
+        for f in stored:
+            out.append(f"      {rtl_storage(f)} <= {sv_literal(f.width, f.reset)};")
+        out.append("    end else begin")
+        for f in pulses:
+            out.append(f"      {rtl_storage(f)} <= '0;  // w1p: high for one cycle only")
+        out += ["      if (bus_wr_i) begin", "        case (bus_addr_i)"]
+        for r in block.registers:
+            wf = [f for f in r.fields if f.writable]
+            if not wf:
+                continue
+            out.append(f"          8'h{r.address:02X}: begin  // {r.name}")
+            for f in wf:
+                out.append(f"            {rtl_storage(f)} <= {sv_slice('bus_wdata_i', f)};")
+            out.append("          end")
+        out += [
+            "          default: ;  // ro registers and unmapped addresses",
+            "        endcase",
+            "      end",
+            "    end",
+            "  end",
+            "",
+        ]
+        for f in stored:
+            out.append(f"  assign {f.port} = {rtl_storage(f)};")
+
+    out += ["", section("params_pending_o")]
+    if shadowed:
+        names = ", ".join(r.name for r in block.registers if any(f.shadowed for f in r.fields))
+        out += wrap_comment(f"registers with a shadowed field: {names}", "  // ", "  //   ")
+        out += [
+            "  logic shadow_write;",
+            "  logic params_pending_q;",
+            f"  assign shadow_write = bus_wr_i && "
+            f"({verilog_address_condition(shadowed, 'bus_addr_i')});",
+            "",
+            "  always_ff @(posedge clk_i or negedge rst_ni) begin",
+            "    if (!rst_ni) begin",
+            "      params_pending_q <= 1'b0;",
+            "    end else if (shadow_write) begin",
+            "      params_pending_q <= 1'b1;  // also in a commit_i cycle: it waits for the next one",
+            "    end else if (commit_i) begin",
+            "      params_pending_q <= 1'b0;",
+            "    end",
+            "  end",
+            "",
+            "  assign params_pending_o = params_pending_q;",
+        ]
+    else:
+        out.append("  assign params_pending_o = 1'b0;  // no shadowed field in the map")
+
+    out += ["", section("Read data")]
+    out += [
+        "  logic [7:0] bus_rdata_d;",
+        "  logic [7:0] bus_rdata_q;",
+        "",
+        "  always_comb begin",
+        "    bus_rdata_d = 8'h00;  // unmapped addresses, w1p fields and bits without a field",
+        "    case (bus_addr_i)",
+    ]
+    for r in block.registers:
+        rf = [f for f in r.fields if f.access != "w1p"]
+        if not rf:
+            continue
+        out.append(f"      8'h{r.address:02X}: begin  // {r.name}")
+        for f in rf:
+            if f.constant:
+                value = sv_literal(f.width, f.reset)
+            elif f.access == "ro":
+                value = f.port
+            else:
+                value = rtl_storage(f)
+            out.append(f"        {sv_slice('bus_rdata_d', f)} = {value};")
+        out.append("      end")
+    out += [
+        "      default: ;",
+        "    endcase",
+        "  end",
+        "",
+        "  always_ff @(posedge clk_i or negedge rst_ni) begin",
+        "    if (!rst_ni) begin",
+        "      bus_rdata_q <= 8'h00;",
+        "    end else begin",
+        "      bus_rdata_q <= bus_rdata_d;",
+        "    end",
+        "  end",
+        "",
+        "  assign bus_rdata_o = bus_rdata_q;",
+        "",
+        "  // Inputs without a use here: bus_rd_i (kept for the engine, which acts on reads itself)"
+        if len(unused) == 1 else
+        "  // Inputs without a use here: bus_rd_i (kept for the engine, which acts on reads"
+        " itself),",
+    ]
+    if len(unused) > 1:
+        out.append("  // and what this map does not need")
+    out += [
+        "  logic unused_inputs;",
+        f"  assign unused_inputs = ^{{{', '.join(unused)}}};",
+        "",
+        "endmodule",
+        "",
+    ]
     return "\n".join(line for line in out if line is not None)
 
 
@@ -592,6 +891,8 @@ def gen_cpp(block: Block) -> str:
         "  std::uint32_t min;       // legal values for a write, inclusive",
         "  std::uint32_t max;",
         "  bool shadowed;           // takes effect at the next frame start",
+        "  bool constant;           // ro and fixed by the map: reads its reset value (ID, VERSION);",
+        "                           // false for the ro fields the hardware drives",
         "  std::string_view description;",
         "",
         "  // The field's bits in place within the register: (2^width - 1) << lsb.",
@@ -619,7 +920,7 @@ def gen_cpp(block: Block) -> str:
         out.append(f"inline constexpr FieldInfo {cpp_name(f)}{{{cpp_string(f.reg.name)}, "
                    f"{cpp_string(f.name)}, 0x{f.reg.address:02X}, {f.lsb}, {f.width}, "
                    f"{CPP_ACCESS[f.access]}, {f.reset}, {f.min}, {f.max}, "
-                   f"{'true' if f.shadowed else 'false'},")
+                   f"{'true' if f.shadowed else 'false'}, {'true' if f.constant else 'false'},")
         out.append(f"    {cpp_string(desc)}}};")
     out.append("")
     out.append("// Every field, by address then lsb.")
@@ -696,8 +997,11 @@ def gen_markdown(block: Block) -> str:
         "",
         "8-bit address, 8-bit data (8051 external-memory style).",
         "",
-        "- **Access**: `rw` read/write; `ro` read-only; `w1p` write 1 to "
-        "pulse (reads 0).",
+        "- **Access**: `rw` read/write; `ro` read-only, driven by the engine; `ro (const)` "
+        "read-only constant of the map (reads its reset value); `w1p` write 1 to pulse (reads 0).",
+        "- Writes store the written bits of the `rw` and `w1p` fields without a range check; "
+        "writes to `ro` fields and to unmapped addresses are ignored. Unmapped addresses and bits "
+        "without a field read 0.",
         "- **Shadowed** fields are written into a shadow copy and take effect at the next frame "
         "start only, so a frame is never computed with mixed parameters.",
         "- **Range** is the legal values (inclusive) that the firmware and the host check before "
@@ -719,7 +1023,7 @@ def gen_markdown(block: Block) -> str:
             desc = sentence_join(r.description, f.description) if single else f.description
             rng = f"{f.min}..{f.max}" if f.writable else "—"
             out.append(f"| `0x{r.address:02X}` | `{r.name}` | `{f.name}` | `{bits(f)}` | "
-                       f"{f.access} | {f.reset} | {rng} | {'yes' if f.shadowed else 'no'} | "
+                       f"{f.access}{' (const)' if f.constant else ''} | {f.reset} | {rng} | {'yes' if f.shadowed else 'no'} | "
                        f"{md_cell(desc)} |")
     out.append("")
     return "\n".join(out)
@@ -747,9 +1051,10 @@ def write_atomically(path: str, text: str) -> None:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog=GENERATOR, description="Validate the stereo register map and generate its "
-        "Verilog, C, C++ and Markdown views. With no output option, only validates.")
+        "Verilog, register-block RTL, C, C++ and Markdown views. With no output option, only validates.")
     parser.add_argument("map", metavar="MAP.toml", help="the register map")
     parser.add_argument("--verilog", metavar="OUT.vh", help="Verilog localparam include")
+    parser.add_argument("--rtl", metavar="OUT.sv", help="register block (SystemVerilog)")
     parser.add_argument("--c", metavar="OUT.h", help="C99 header (8051 firmware)")
     parser.add_argument("--cpp", metavar="OUT.hpp", help="C++17 header")
     parser.add_argument("--markdown", metavar="OUT.md", help="Markdown register table")
@@ -762,8 +1067,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{GENERATOR}: error: {problem}", file=sys.stderr)
         return 1
 
-    outputs = [(args.verilog, gen_verilog), (args.c, gen_c), (args.cpp, gen_cpp),
-               (args.markdown, gen_markdown)]
+    outputs = [(args.verilog, gen_verilog), (args.rtl, gen_rtl), (args.c, gen_c),
+               (args.cpp, gen_cpp), (args.markdown, gen_markdown)]
     texts = [(path, gen(block)) for path, gen in outputs if path]  # everything, then write
     for path, text in texts:
         try:

@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
-"""Tests of regmap/gen_regmap.py: validation errors, and the four outputs checked by the tools that
-consume them (C compiler, C++ compiler, SDCC if present, Verilator).
+"""Tests of regmap/gen_regmap.py: validation errors, and the five outputs checked by the tools that
+consume them (C compiler, C++ compiler, SDCC if present, Verilator, Yosys if present). The
+register block's behaviour is tested in Verilator by tests/rtl/test_mcu_regs.
 
 Run by ctest as `regmap.generator`; also runs standalone: python3 tests/regmap/test_gen_regmap.py
 Environment (all optional; defaults suit a checkout):
   STEREOWALK_REGMAP_GENERATOR  path of gen_regmap.py
   STEREOWALK_REGMAP_TOML       path of the good map (stereo_regs.toml)
   CC, CXX                      C and C++ compilers (default cc, c++)
-  VERILATOR, SDCC              tools; tests needing them are skipped when not found
+  VERILATOR, SDCC, YOSYS       tools; tests needing them are skipped when not found
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ CC = shlex.split(os.environ.get("CC") or "cc")
 CXX = shlex.split(os.environ.get("CXX") or "c++")
 VERILATOR = os.environ.get("VERILATOR") or shutil.which("verilator")
 SDCC = os.environ.get("SDCC") or shutil.which("sdcc")
+YOSYS = os.environ.get("YOSYS") or shutil.which("yosys")
 BANNER = "generated from stereo_regs.toml by gen_regmap.py, do not edit"
 
 
@@ -98,6 +100,7 @@ def expected_fields(data: dict) -> list[dict]:
                 "width": f["width"], "access": f["access"], "reset": f["reset"],
                 "min": f.get("min", 0), "max": f.get("max", (1 << f["width"]) - 1),
                 "shadowed": f.get("shadowed", False),
+                "constant": f.get("source") == "const",
                 "mask": ((1 << f["width"]) - 1) << f["lsb"],
                 "stem": stem, "cpp": "k" + camel, "key": stem.lower(),
             })
@@ -121,7 +124,7 @@ class GeneratorTestCase(unittest.TestCase):
         with open(path, "w", encoding="utf-8") as f:
             f.write(data if isinstance(data, str) else dump_toml(data))
         outs = {k: os.path.join(self.tmp, "out", n) for k, n in
-                (("verilog", "stereo_regs.vh"), ("c", "stereo_regs.h"),
+                (("verilog", "stereo_regs.vh"), ("rtl", "stereo_regs.sv"), ("c", "stereo_regs.h"),
                  ("cpp", "stereo_regs.hpp"), ("markdown", "registers.md"))}
         cmd = [sys.executable, GENERATOR, path]
         for k, p in outs.items():
@@ -305,8 +308,16 @@ class ValidationTest(GeneratorTestCase):
         cases = [
             # A_B.C and A.B_C both give STEREO_A_B_C_* and find_field("a_b_c")
             ([("A_B", 0x20, "C"), ("A", 0x21, "B_C")], r"register A field B_C: its Verilog name "
-                                                       r"STEREO_A_B_C_LSB, .*find_field name a_b_c "
-                                                       r"collide with register A_B field C"),
+                                                       r"STEREO_A_B_C_LSB, .*find_field name a_b_c, "
+                                                       r"RTL name a_b_c_o collide with register A_B "
+                                                       r"field C"),
+            # the register block's own ports and signals
+            ([("BUS", 0x20, "RDATA")], r"register BUS field RDATA: its RTL name bus_rdata_o "
+                                       r"collides with a fixed port or signal of the register "
+                                       r"block"),
+            ([("PARAMS_PENDING", 0x20, "PARAMS_PENDING")],
+             r"register PARAMS_PENDING field PARAMS_PENDING: its RTL name params_pending_o "
+             r"collides with a fixed port"),
             ([("FIELDS", 0x20, "FIELDS")], r"register FIELDS field FIELDS: its C\+\+ name kFields "
                                            r"collides with the field table"),
             ([("COUNT", 0x20, "COUNT")], r"register COUNT: its C name STEREO_REG_COUNT collides "
@@ -319,6 +330,37 @@ class ValidationTest(GeneratorTestCase):
                     data["register"].append({"name": rname, "address": address,
                                              "field": [dict(base, name=fname)]})
                 self.assertRejected(data, pattern)
+
+    def test_source_of_ro_fields(self):
+        cases = [
+            (lambda d: fld(d, "ID", "ID").__setitem__("source", "rom"),
+             r"register ID field ID: unknown source 'rom' \(allowed: hw, const\)"),
+            (lambda d: fld(d, "ID", "ID").__setitem__("source", 1),
+             r"register ID field ID: 'source' must be a string"),
+            (lambda d: fld(d, "SCRATCH", "SCRATCH").__setitem__("source", "const"),
+             r"register SCRATCH field SCRATCH: 'source' applies to ro fields only \(this one is "
+             r"rw\)"),
+            (lambda d: fld(d, "CTRL", "SOFT_RESET").__setitem__("source", "hw"),
+             r"register CTRL field SOFT_RESET: 'source' applies to ro fields only"),
+        ]
+        for mutate, pattern in cases:
+            with self.subTest(pattern=pattern):
+                data = copy.deepcopy(self.data)
+                mutate(data)
+                self.assertRejected(data, pattern)
+        # "hw" is the default and may be written out
+        fld(self.data, "WINDOW", "WINDOW")["source"] = "hw"
+        proc, _ = self.generate(self.data)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+
+    def test_only_rw_fields_are_shadowed(self):
+        for reg_name, field_name, access in (("STATUS", "OVERFLOW", "ro"),
+                                             ("CTRL", "SOFT_RESET", "w1p")):
+            with self.subTest(access=access):
+                data = copy.deepcopy(self.data)
+                fld(data, reg_name, field_name)["shadowed"] = True
+                self.assertRejected(data, rf"register {reg_name} field {field_name}: only rw "
+                                          rf"fields can be shadowed \(this one is {access}\)")
 
     def test_every_problem_is_reported(self):
         fld(self.data, "DISP_MAX", "DISP_MAX")["reset"] = 1
@@ -450,6 +492,8 @@ class OutputsTest(GeneratorTestCase):
                  "static_assert(rm::kCtrlEnable.access == rm::Access::kReadWrite);",
                  "static_assert(rm::kCtrlSoftReset.access == rm::Access::kWrite1Pulse);",
                  "static_assert(rm::kStatusOverflow.access == rm::Access::kReadOnly);",
+                 "static_assert(rm::kId.constant && rm::kVersion.constant);",
+                 "static_assert(!rm::kStatusOverflow.constant && !rm::kWindow.constant);",
                  f"static_assert(rm::kBlockId == {self.data['block']['id']});",
                  f"static_assert(rm::kBlockVersion == {self.data['block']['version']});",
                  f"static_assert(rm::kFields.size() == {len(self.fields)});",
@@ -462,17 +506,18 @@ class OutputsTest(GeneratorTestCase):
         lines += [
             "int main() {",
             "  for (const rm::FieldInfo& f : rm::kFields)",
-            '    std::printf("F %.*s %.*s %u %u %u %d %u %u %u %d %u\\n", int(f.reg.size()), '
+            '    std::printf("F %.*s %.*s %u %u %u %d %u %u %u %d %d %u\\n", int(f.reg.size()), '
             "f.reg.data(), int(f.name.size()), f.name.data(), unsigned(f.address), "
             "unsigned(f.lsb), unsigned(f.width), int(f.access), unsigned(f.reset), "
-            "unsigned(f.min), unsigned(f.max), int(f.shadowed), unsigned(f.mask()));",
+            "unsigned(f.min), unsigned(f.max), int(f.shadowed), int(f.constant), "
+            "unsigned(f.mask()));",
             "  for (const rm::RegisterInfo& r : rm::kRegisters)",
             '    std::printf("R %.*s %u\\n", int(r.name.size()), r.name.data(), '
             "unsigned(r.address));",
             "  return 0;", "}", ""]
         expected = [f"F {f['reg']} {f['name']} {f['address']} {f['lsb']} {f['width']} "
                     f"{access[f['access']]} {f['reset']} {f['min']} {f['max']} "
-                    f"{int(f['shadowed'])} {f['mask']}" for f in self.fields]
+                    f"{int(f['shadowed'])} {int(f['constant'])} {f['mask']}" for f in self.fields]
         expected += [f"R {r['name']} {r['address']}" for r in self.registers]
         out = self.compile_and_run(CXX, ["-std=c++17", "-Wall", "-Wextra", "-Wpedantic",
                                          "-Wconversion", "-Wshadow", "-Werror"],
@@ -518,6 +563,112 @@ class OutputsTest(GeneratorTestCase):
         self.assertNotEqual(proc.returncode, 0)
         self.assertIn("STEREO_DISP_MAX_RESET is 63, expected 64", proc.stdout + proc.stderr)
 
+    @unittest.skipUnless(VERILATOR, "verilator not found")
+    def test_verilog_include_in_two_modules(self):
+        """No include guard: every module of one compilation unit includes the file itself."""
+        module = os.path.join(self.tmp, "two.sv")
+        with open(module, "w") as f:
+            f.write("module two_leaf (output logic [7:0] o);\n"
+                    '`include "stereo_regs.vh"\n'
+                    "  assign o = STEREO_CTRL_ADDR;\nendmodule\n"
+                    "module two (output logic [7:0] o, output logic [7:0] p);\n"
+                    '`include "stereo_regs.vh"\n'
+                    "  two_leaf u_leaf (.o(o));\n"
+                    "  assign p = STEREO_BLOCK_ID;\nendmodule\n")
+        proc = run([VERILATOR, "--lint-only", "-Wall", "-Wno-DECLFILENAME", "--top-module", "two",
+                    "-I" + os.path.dirname(self.outs["verilog"]), module], cwd=self.tmp)
+        self.assertEqual((proc.returncode, proc.stdout + proc.stderr), (0, ""))
+
+    def expected_rtl_ports(self, fields: list[dict]) -> dict[str, tuple[str, int]]:
+        ports = {"clk_i": ("input", 1), "rst_ni": ("input", 1), "bus_wr_i": ("input", 1),
+                 "bus_rd_i": ("input", 1), "bus_addr_i": ("input", 8),
+                 "bus_wdata_i": ("input", 8), "bus_rdata_o": ("output", 8),
+                 "commit_i": ("input", 1), "params_pending_o": ("output", 1)}
+        for f in fields:
+            if f["access"] in ("rw", "w1p"):
+                ports[f["key"] + "_o"] = ("output", f["width"])
+            elif not f["constant"]:
+                ports[f["key"] + "_i"] = ("input", f["width"])
+        return ports
+
+    @staticmethod
+    def rtl_ports(path: str) -> dict[str, tuple[str, int]]:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        header = text[text.index("\nmodule "):text.index("\n);")]
+        ports = {}
+        for m in re.finditer(r"^  (input|output) +logic(?: \[(\d+):0\])? +(\w+),?$", header, re.M):
+            ports[m.group(3)] = (m.group(1), int(m.group(2)) + 1 if m.group(2) else 1)
+        return ports
+
+    def test_rtl_ports(self):
+        ports = self.rtl_ports(self.outs["rtl"])
+        self.assertEqual(ports, self.expected_rtl_ports(self.fields))
+        # the names the engine top instantiates
+        for name, direction, width in (
+                ("ctrl_enable_o", "output", 1), ("ctrl_soft_reset_o", "output", 1),
+                ("status_params_rejected_i", "input", 1), ("disp_max_o", "output", 6),
+                ("output_mode_o", "output", 2), ("frame_count_lo_i", "input", 8),
+                ("num_units_i", "input", 8), ("scratch_o", "output", 8)):
+            self.assertEqual(ports.get(name), (direction, width), name)
+        self.assertNotIn("id_i", ports)
+        self.assertNotIn("version_i", ports)
+
+    # Maps that exercise the corners of the RTL generator: multi-bit w1p and ro fields, a
+    # register with only a w1p field, partly constant registers, addresses 0x00 and 0xFF, data
+    # bits no field writes, no shadowed field, no writable field at all.
+    @staticmethod
+    def corner_maps() -> dict[str, dict]:
+        def field(name, lsb, width, access, reset=0, **extra):
+            return dict({"name": name, "lsb": lsb, "width": width, "access": access,
+                         "reset": reset}, **extra)
+        block = {"name": "stereo", "id": 1, "version": 2}
+        return {
+            "unshadowed": {"block": block, "register": [
+                {"name": "A", "address": 0x00, "field": [field("X", 2, 3, "rw", 5)]},
+                {"name": "P", "address": 0x10, "field": [field("GO", 6, 2, "w1p")]},
+                {"name": "K", "address": 0xFF, "field": [field("H", 0, 4, "ro"),
+                                                         field("C", 4, 4, "ro", 9,
+                                                               source="const")]}]},
+            "shadowed_runs": {"block": block, "register": [
+                {"name": f"S{a:02X}", "address": a, "field": [
+                    field("V", 0, 8, "rw", a, shadowed=True)]} for a in (0x00, 0x01, 0x05, 0xFE,
+                                                                         0xFF)]},
+            "read_only": {"block": block, "register": [
+                {"name": "ID", "address": 0x00, "field": [field("ID", 0, 8, "ro", 1,
+                                                                source="const")]},
+                {"name": "IN", "address": 0x01, "field": [field("IN", 1, 3, "ro")]}]},
+        }
+
+    def generate_corner(self, name: str, data: dict) -> str:
+        proc, outs = self.generate(data, name=f"{name}.toml")
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertEqual(self.rtl_ports(outs["rtl"]),
+                         self.expected_rtl_ports(expected_fields(data)))
+        return outs["rtl"]
+
+    @unittest.skipUnless(VERILATOR, "verilator not found")
+    def test_rtl_lint(self):
+        cases = [("stereo", self.outs["rtl"])]
+        for name, data in self.corner_maps().items():
+            with self.subTest(map=name):
+                cases.append((name, self.generate_corner(name, data)))
+        for name, path in cases:
+            with self.subTest(map=name):
+                proc = run([VERILATOR, "--lint-only", "-Wall", path], cwd=self.tmp)
+                self.assertEqual((proc.returncode, proc.stdout + proc.stderr), (0, ""))
+
+    @unittest.skipUnless(YOSYS, "yosys not found")
+    def test_rtl_yosys(self):
+        cases = [("stereo", self.outs["rtl"])]
+        for name, data in self.corner_maps().items():
+            cases.append((name, self.generate_corner(name, data)))
+        for name, path in cases:
+            with self.subTest(map=name):
+                proc = run([YOSYS, "-q", "-p", f"read_verilog -sv {path}; synth -top stereo_regs"],
+                           cwd=self.tmp)
+                self.assertEqual((proc.returncode, proc.stdout + proc.stderr), (0, ""))
+
     def test_markdown(self):
         with open(self.outs["markdown"], encoding="utf-8") as f:
             md = f.read()
@@ -527,6 +678,8 @@ class OutputsTest(GeneratorTestCase):
         self.assertIn("| `0x05` | `DISP_MAX` | `DISP_MAX` | `[5:0]` | rw | 63 | 2..63 | yes |",
                       md)
         self.assertIn("| `0x02` | `CTRL` | `SOFT_RESET` | `[1]` | w1p | 0 | 0..1 | no |", md)
+        self.assertIn("| `0x00` | `ID` | `ID` | `[7:0]` | ro (const) | 83 | — | no |", md)
+        self.assertIn("| `0x0D` | `WINDOW` | `WINDOW` | `[7:0]` | ro | 7 | — | no |", md)
         for f in self.fields:
             self.assertTrue(any(f"| `{f['reg']}` | `{f['name']}` |" in row for row in rows),
                             f["stem"])

@@ -37,17 +37,21 @@ constexpr int rsqrt_exponent_bits() {
 using stereowalk::test::test_seed;
 
 // Owns the context and the model; clock() is one rising edge (inputs set before it are sampled
-// at that edge, registered outputs read after it), then the falling edge.
+// at that edge, registered outputs read after it), then the falling edge. The constructor
+// resets the model (valid_i low, if it has one); `init`, if given, sets its other inputs first.
 template <class Model>
 class Sim {
  public:
-  explicit Sim(std::uint64_t seed) : context_(std::make_unique<VerilatedContext>()) {
+  explicit Sim(std::uint64_t seed) : Sim(seed, [](Model&) {}) {}
+  template <class Init>
+  Sim(std::uint64_t seed, Init&& init) : context_(std::make_unique<VerilatedContext>()) {
     context_->randReset(2);  // every register and X starts random
     context_->randSeed(static_cast<int>(seed & 0x7fffffff));
     model_ = std::make_unique<Model>(context_.get());
     model_->clk_i = 0;
     model_->rst_ni = 0;
-    model_->valid_i = 0;
+    if constexpr (requires { model_->valid_i; }) model_->valid_i = 0;
+    init(*model_);
     model_->eval();
     clock();
     clock();
