@@ -47,3 +47,23 @@ set(STEREOWALK_RTL_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "RTL sources a
 # Verilator (Debian's package ships its CMake config in /usr/share/verilator): verilate() for
 # the testbenches in tests/rtl/.
 find_package(verilator REQUIRED HINTS $ENV{VERILATOR_ROOT} /usr/share/verilator)
+
+# Every module of the engine (rtl/stereo_engine.sv and below), in dependency order, with the
+# generated register block: for the co-simulation (sim/cosim) and the RTL tests.
+set(STEREOWALK_ENGINE_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_reset_sync.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_mcu_bus.sv
+  ${STEREOWALK_REGS_SV}
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_rsqrt_rom.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_rsqrt.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_normalize_score.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_pixel_finish.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_input_sync.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_line_delay.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_window_sums.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_match_unit.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_peak_search.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_core.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_bt656_formatter.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_engine.sv
+  CACHE INTERNAL "The engine's RTL sources")

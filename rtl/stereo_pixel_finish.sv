@@ -12,10 +12,14 @@
 // The peak search guarantees best >= best_minus, best >= best_plus, second <= best; the
 // sub-pixel comparators rely on it (|num| <= den), as does the hardware that feeds this block.
 // Parameters are the frame's shadowed registers; texture_var_min_i is N^2 * TEXTURE_MIN^2.
+// user_i (UserBits of anything) leaves with its pixel on user_o; flush_i drops the pixels in
+// flight (synchronous; the engine's datapath clear).
 module stereo_pixel_finish (
   clk_i,
   rst_ni,
+  flush_i,
   valid_i,
+  user_i,
   best_i,
   best_minus_i,
   best_plus_i,
@@ -32,22 +36,26 @@ module stereo_pixel_finish (
   valid_o,
   disparity16_o,
   reliability_o,
-  flags_o
+  flags_o,
+  user_o
 );
 `include "stereo_fixed_point.vh"
   parameter LutFile = "stereo_rsqrt_lut.memh";
+  parameter integer UserBits = 1;
   localparam integer SB = STEREO_SCORE_BITS;
   localparam integer DB = STEREO_DISP_BITS;
   localparam integer VB = STEREO_VARIANCE_BITS;
   localparam integer OutBits = STEREO_DISP_BITS + STEREO_SUBPIXEL_BITS;
   localparam integer NccBits = STEREO_SCORE_FRAC_BITS + 2;  // -1.0 .. +1.0
   localparam integer Steps = 2 ** (STEREO_SUBPIXEL_BITS - 1);  // |offset| <= half a pixel
-  // Side data through the rsqrt: four scores, best_d, five decisions, three thresholds.
-  localparam integer SideBits = 4 * SB + DB + 5 + 3 * 8;
+  // Side data through the rsqrt: four scores, best_d, five decisions, three thresholds, user.
+  localparam integer SideBits = 4 * SB + DB + 5 + 3 * 8 + UserBits;
 
   input  logic                 clk_i;
   input  logic                 rst_ni;
+  input  logic                 flush_i;
   input  logic                 valid_i;
+  input  logic [UserBits-1:0]  user_i;
   input  logic signed [SB-1:0] best_i;
   input  logic signed [SB-1:0] best_minus_i;
   input  logic signed [SB-1:0] best_plus_i;
@@ -65,6 +73,7 @@ module stereo_pixel_finish (
   output logic [OutBits-1:0]   disparity16_o;
   output logic [7:0]           reliability_o;
   output logic [7:0]           flags_o;
+  output logic [UserBits-1:0]  user_o;
 
   // ---- Decisions on the inputs (into the rsqrt's side data) --------------------------------
   logic border_in;
@@ -86,7 +95,7 @@ module stereo_pixel_finish (
   logic [SideBits-1:0] side2;
   assign side_in = {best_i, best_minus_i, best_plus_i, second_i, best_d_i, border_in,
                     low_texture_in, truncated_in, range_edge_in, no_second_in, score_min_i,
-                    ambiguity_min_i, reliability_min_i};
+                    ambiguity_min_i, reliability_min_i, user_i};
 
   // ---- Stages 1-2: left rsqrt ---------------------------------------------------------------
   logic                                    valid2;
@@ -99,6 +108,7 @@ module stereo_pixel_finish (
   ) u_rsqrt (
     .clk_i     (clk_i),
     .rst_ni    (rst_ni),
+    .flush_i   (flush_i),
     .valid_i   (valid_i),
     .variance_i(variance_l_i),
     .side_i    (side_in),
@@ -121,8 +131,9 @@ module stereo_pixel_finish (
   logic        [7:0]    score_min2;
   logic        [7:0]    ambiguity_min2;
   logic        [7:0]    reliability_min2;
+  logic [UserBits-1:0]  user2;
   assign {best2, best_minus2, best_plus2, second2, best_d2, border2, low_texture2, truncated2,
-          range_edge2, no_second2, score_min2, ambiguity_min2, reliability_min2} = side2;
+          range_edge2, no_second2, score_min2, ambiguity_min2, reliability_min2, user2} = side2;
 
   // ---- Stage 3: normalize the four peak scores ----------------------------------------------
   logic signed [NccBits-1:0] c_peak_d;
@@ -171,6 +182,7 @@ module stereo_pixel_finish (
   logic        [7:0]         score_min3_q;
   logic        [7:0]         ambiguity_min3_q;
   logic        [7:0]         reliability_min3_q;
+  logic [UserBits-1:0]       user3_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -187,8 +199,9 @@ module stereo_pixel_finish (
       score_min3_q       <= '0;
       ambiguity_min3_q   <= '0;
       reliability_min3_q <= '0;
+      user3_q            <= '0;
     end else begin
-      valid3_q           <= valid2;
+      valid3_q           <= valid2 && !flush_i;
       c_peak3_q          <= c_peak_d;
       c_minus3_q         <= c_minus_d;
       c_plus3_q          <= c_plus_d;
@@ -201,6 +214,7 @@ module stereo_pixel_finish (
       score_min3_q       <= score_min2;
       ambiguity_min3_q   <= ambiguity_min2;
       reliability_min3_q <= reliability_min2;
+      user3_q            <= user2;
     end
   end
 
@@ -284,6 +298,7 @@ module stereo_pixel_finish (
   logic                      ambiguous4_q;
   logic                      low_score4_q;
   logic        [7:0]         reliability_min4_q;
+  logic [UserBits-1:0]       user4_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -299,8 +314,9 @@ module stereo_pixel_finish (
       ambiguous4_q       <= 1'b0;
       low_score4_q       <= 1'b0;
       reliability_min4_q <= '0;
+      user4_q            <= '0;
     end else begin
-      valid4_q           <= valid3_q;
+      valid4_q           <= valid3_q && !flush_i;
       offset4_q          <= offset_d;
       best_d4_q          <= best_d3_q;
       tex_rel4_q         <= tex_rel_d;
@@ -312,6 +328,7 @@ module stereo_pixel_finish (
       ambiguous4_q       <= ambiguous_d;
       low_score4_q       <= low_score_d;
       reliability_min4_q <= reliability_min3_q;
+      user4_q            <= user3_q;
     end
   end
 
@@ -350,6 +367,7 @@ module stereo_pixel_finish (
   logic [OutBits-1:0] disparity16_q;
   logic [7:0]         reliability_q;
   logic [7:0]         flags_q;
+  logic [UserBits-1:0] user5_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -357,11 +375,13 @@ module stereo_pixel_finish (
       disparity16_q <= '0;
       reliability_q <= '0;
       flags_q       <= '0;
+      user5_q       <= '0;
     end else begin
-      valid5_q      <= valid4_q;
+      valid5_q      <= valid4_q && !flush_i;
       disparity16_q <= disparity16_d;
       reliability_q <= reliability_d;
       flags_q       <= flags_d;
+      user5_q       <= user4_q;
     end
   end
 
@@ -369,4 +389,5 @@ module stereo_pixel_finish (
   assign disparity16_o = disparity16_q;
   assign reliability_o = reliability_q;
   assign flags_o       = flags_q;
+  assign user_o        = user5_q;
 endmodule

@@ -9,6 +9,7 @@
 module stereo_rsqrt (
   clk_i,
   rst_ni,
+  flush_i,
   valid_i,
   variance_i,
   side_i,
@@ -26,6 +27,7 @@ module stereo_rsqrt (
 
   input  logic                                     clk_i;
   input  logic                                     rst_ni;
+  input  logic                                     flush_i;
   input  logic                                     valid_i;
   input  logic        [STEREO_VARIANCE_BITS-1:0]   variance_i;
   input  logic        [SideBits-1:0]               side_i;
@@ -76,7 +78,7 @@ module stereo_rsqrt (
       addr1_q  <= '0;
       side1_q  <= '0;
     end else begin
-      valid1_q <= valid_i;
+      valid1_q <= valid_i && !flush_i;
       zero1_q  <= variance_i == '0;
       exp1_q   <= exp_d;
       addr1_q  <= addr_d;
@@ -107,7 +109,7 @@ module stereo_rsqrt (
       exp2_q   <= '0;
       side2_q  <= '0;
     end else begin
-      valid2_q <= valid1_q;
+      valid2_q <= valid1_q && !flush_i;
       zero2_q  <= zero1_q;
       exp2_q   <= exp1_q;
       side2_q  <= side1_q;

@@ -1,3 +1,4 @@
 add_subdirectory(scene)
 add_subdirectory(eval)
 add_subdirectory(cli)
+add_subdirectory(cosim)

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "engine_config.hpp"
+#include "stereowalk/cosim/engine_cosim.hpp"
 #include "stereowalk/eval/metrics.hpp"
 #include "stereowalk/eval/opencv_baselines.hpp"
 #include "stereowalk/hls/stereo_model.hpp"
@@ -28,8 +29,33 @@ struct MatchOptions {
   int min_reliability = -1;
   int repeat = 1;
   int threads = 0;
+  std::string engine = "model";
   bool json = false;
 };
+
+// One frame through the Verilated engine RTL (parameters written over its bus), as decoded
+// from its video stream. Its own check against the model must pass.
+hls::DisparityFrame run_rtl(const Plane<std::uint8_t>& left, const Plane<std::uint8_t>& right,
+                            const EngineConfig& config) {
+  const cosim::EngineGeometry g = cosim::engine_geometry();
+  if (left.width() != g.width || left.height() != g.height)
+    throw InputError("--engine rtl: the engine RTL is built for " + std::to_string(g.width) + "x" +
+                     std::to_string(g.height) + " images, these are " +
+                     std::to_string(left.width()) + "x" + std::to_string(left.height()) +
+                     " (--engine model takes any size)");
+  if (config.window != g.window)
+    throw InputError("--engine rtl: the engine RTL is built with window " +
+                     std::to_string(g.window) + ", the configuration asks for " +
+                     std::to_string(config.window));
+  cosim::EngineCosim sim(cosim::CosimOptions{});
+  const cosim::CosimReport report =
+      sim.run({{left, right}}, cosim::parameter_writes(config.params));
+  if (!report.ok() || report.frames.size() != 1)
+    throw std::runtime_error("the engine RTL's frame differs from the model (" +
+                             std::to_string(report.mismatches()) + " pixels; run stereowalk "
+                             "cosim on these images for details)");
+  return report.frames.front().frame.disparity;
+}
 
 template <typename F>
 double median_ms(int repeat, F&& f) {
@@ -65,7 +91,9 @@ void run_match(const MatchOptions& o) {
 
   hls::DisparityFrame frame;
   const double compute_ms = median_ms(o.repeat, [&] {
-    frame = hls::compute_disparity(left, right, config.params, config.window, o.threads);
+    frame = o.engine == "rtl" ? run_rtl(left, right, config)
+                              : hls::compute_disparity(left, right, config.params, config.window,
+                                                       o.threads);
   });
   std::optional<double> stereobm_ms;
   if (o.repeat > 1) {
@@ -133,6 +161,7 @@ void run_match(const MatchOptions& o) {
     nlohmann::json j = {{"width", left.width()},
                         {"height", left.height()},
                         {"window", config.window},
+                        {"engine", o.engine},
                         {"disp_min", config.params.disp_min},
                         {"disp_max", config.params.disp_max},
                         {"valid_fraction", valid_fraction},
@@ -149,9 +178,9 @@ void run_match(const MatchOptions& o) {
     std::printf("%s\n", j.dump().c_str());
     return;
   }
-  std::printf("match: %dx%d, window %d, disparities %d..%d: %.1f%% valid, %.2f ms per frame "
-              "(median of %d)\n",
-              left.width(), left.height(), config.window, config.params.disp_min,
+  std::printf("match: %s engine, %dx%d, window %d, disparities %d..%d: %.1f%% valid, %.2f ms "
+              "per frame (median of %d)\n",
+              o.engine.c_str(), left.width(), left.height(), config.window, config.params.disp_min,
               config.params.disp_max, 100.0 * valid_fraction, compute_ms, o.repeat);
   if (stereobm_ms)
     std::printf("match: OpenCV StereoBM on the same images: %.2f ms per frame (model is %.2fx "
@@ -170,7 +199,8 @@ void run_match(const MatchOptions& o) {
 
 void add_match_command(CLI::App& app) {
   auto opts = std::make_shared<MatchOptions>();
-  CLI::App* cmd = app.add_subcommand("match", "Run the stereo engine (bit-accurate model) on a pair");
+  CLI::App* cmd = app.add_subcommand(
+      "match", "Run the stereo engine (bit-accurate model, or its RTL in Verilator) on a pair");
   cmd->add_option("LEFT", opts->left, "Left image (PNG, PGM, PPM or JPEG; colour becomes luma)")
       ->required();
   cmd->add_option("RIGHT", opts->right, "Right image, same size")->required();
@@ -185,6 +215,10 @@ void add_match_command(CLI::App& app) {
                   "Run the compute N times and report the median; N > 1 also times OpenCV "
                   "StereoBM on the same images")
       ->check(CLI::Range(1, 100000));
+  cmd->add_option("--engine", opts->engine,
+                  "model (default): the C++ model; rtl: the Verilated RTL, same outputs (the "
+                  "engine's image size only, slower)")
+      ->check(CLI::IsMember({"model", "rtl"}));
   cmd->add_option("--threads", opts->threads, "Threads (0 = all cores)")->check(CLI::Range(0, 256));
   cmd->add_option("--ground-truth", opts->ground_truth,
                   "Ground-truth disparity PFM: also print bad-1, bad-2, density, sub-pixel RMS");

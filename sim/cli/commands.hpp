@@ -18,5 +18,6 @@ class InputError : public std::runtime_error {
 void add_render_command(CLI::App& app);
 void add_match_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
+void add_cosim_command(CLI::App& app);
 
 }  // namespace stereowalk::cli

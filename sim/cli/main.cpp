@@ -11,8 +11,11 @@ int main(int argc, char** argv) {
   stereowalk::cli::add_render_command(app);
   stereowalk::cli::add_match_command(app);
   stereowalk::cli::add_evaluate_command(app);
+  stereowalk::cli::add_cosim_command(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own failure status (cosim: 1 on a mismatch)
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;

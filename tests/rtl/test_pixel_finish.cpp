@@ -62,8 +62,10 @@ class Bench {
     auto& io = sim_.io();
     while (next < cases.size() || !issued.empty()) {
       const bool send = next < cases.size() && rng_() % 16 != 0;
+      io.flush_i = 0;
       if (send) {
-        drive(cases[next++]);
+        drive(cases[next]);
+        io.user_i = static_cast<std::uint32_t>(next++ & 0xffff);  // the pixel's tag
         issued.push_back(cycle_);
       } else {
         drive_garbage();
@@ -78,6 +80,10 @@ class Bench {
         return out;
       }
       issued.pop_front();
+      if (io.user_o != (out.size() & 0xffff)) {
+        ADD_FAILURE() << "user_o " << io.user_o << " at output " << out.size();
+        return out;
+      }
       out.push_back({static_cast<std::uint16_t>(io.disparity16_o),
                      static_cast<std::uint8_t>(io.reliability_o),
                      static_cast<std::uint8_t>(io.flags_o)});
@@ -104,6 +110,7 @@ class Bench {
   }
   void drive_garbage() {
     auto& io = sim_.io();
+    io.user_i = static_cast<std::uint32_t>(rng_() & 0xffff);
     io.best_i = static_cast<std::uint32_t>(rng_());
     io.best_minus_i = static_cast<std::uint32_t>(rng_());
     io.best_plus_i = static_cast<std::uint32_t>(rng_());

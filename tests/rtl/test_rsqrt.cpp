@@ -37,6 +37,7 @@ std::uint64_t run(const std::vector<std::uint32_t>& variances, std::uint64_t see
   while (next < variances.size() || !pending.empty()) {
     const bool send = next < variances.size() && (rng() % 8 != 0);
     io.valid_i = send;
+    io.flush_i = 0;
     // Bubbles carry garbage that must not come out.
     io.variance_i =
         send ? variances[next] : static_cast<std::uint32_t>(rng()) & (kVarianceEnd - 1);

@@ -1,0 +1,179 @@
+// `stereowalk cosim`: the Verilated engine RTL against the model, frame by frame.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "engine_config.hpp"
+#include "stereowalk/cosim/engine_cosim.hpp"
+#include "stereowalk/io/image_io.hpp"
+#include "stereowalk/scene/renderer.hpp"
+#include "stereowalk/scene/scenes.hpp"
+
+namespace stereowalk::cli {
+
+namespace {
+
+struct CosimCliOptions {
+  std::optional<std::uint64_t> seed;
+  std::filesystem::path left, right, config, trace;
+  int frames = 1;
+  double stall_prob = 0.0;
+  std::int64_t reset_at = -1;
+  int line_blanking = 8;
+  int frame_blanking = 64;
+  bool json = false;
+};
+
+std::vector<cosim::FramePair> input_frames(const CosimCliOptions& o,
+                                           const cosim::EngineGeometry& g) {
+  std::vector<cosim::FramePair> frames;
+  if (o.seed) {
+    scene::CameraRig rig = scene::make_head_rig();
+    if (rig.width != g.width || rig.height != g.height)
+      throw InputError("the scene camera is " + std::to_string(rig.width) + "x" +
+                       std::to_string(rig.height) + ", the engine " + std::to_string(g.width) +
+                       "x" + std::to_string(g.height));
+    for (int k = 0; k < o.frames; ++k) {
+      const std::uint64_t s = *o.seed + static_cast<std::uint64_t>(k);
+      const auto pair = scene::render(scene::make_random_scene(s), rig, {}, s);
+      frames.push_back({pair.left, pair.right});
+    }
+    return frames;
+  }
+  const Plane<std::uint8_t> left = io::read_luma(o.left);
+  const Plane<std::uint8_t> right = io::read_luma(o.right);
+  for (const auto& [path, img] : {std::pair{&o.left, &left}, std::pair{&o.right, &right}})
+    if (img->width() != g.width || img->height() != g.height)
+      throw InputError(path->string() + " is " + std::to_string(img->width()) + "x" +
+                       std::to_string(img->height()) + ", the engine RTL takes " +
+                       std::to_string(g.width) + "x" + std::to_string(g.height));
+  for (int k = 0; k < o.frames; ++k) frames.push_back({left, right});
+  return frames;
+}
+
+int run_cosim(const CosimCliOptions& o) {
+  const cosim::EngineGeometry g = cosim::engine_geometry();
+  const EngineConfig config = o.config.empty() ? EngineConfig{} : load_engine_config(o.config);
+  if (config.window != g.window)
+    throw InputError("the engine RTL is built with window " + std::to_string(g.window) + ", " +
+                     o.config.string() + " asks for " + std::to_string(config.window));
+  if (auto problem = config.params.check(g.width, g.height, g.window)) throw InputError(*problem);
+  const std::vector<cosim::FramePair> frames = input_frames(o, g);
+
+  cosim::CosimOptions co;
+  co.seed = o.seed.value_or(1);
+  co.stall_prob = o.stall_prob;
+  co.line_blanking = o.line_blanking;
+  co.frame_blanking = o.frame_blanking;
+  co.reset_at = o.reset_at;
+  co.trace_path = o.trace.string();
+  cosim::EngineCosim sim(co);
+  const cosim::CosimReport report = sim.run(frames, cosim::parameter_writes(config.params));
+
+  const double active = static_cast<double>(g.width) * g.height;
+  double cycles_sum = 0;
+  for (const auto& f : report.frames) cycles_sum += static_cast<double>(f.cycles());
+  const auto decoded = static_cast<double>(report.frames.size());
+  const double cycles_per_frame = report.frames.empty() ? 0.0 : cycles_sum / decoded;
+  const double fps = report.seconds > 0 ? decoded / report.seconds : 0.0;
+  const double speed = report.seconds > 0 ? static_cast<double>(report.cycles) / report.seconds : 0;
+  const bool ok = report.ok();
+
+  if (o.json) {
+    nlohmann::json per_frame = nlohmann::json::array();
+    for (const auto& f : report.frames) {
+      nlohmann::json m = nlohmann::json::array();
+      for (const auto& p : f.first_mismatches)
+        m.push_back({{"x", p.x}, {"y", p.y},
+                     {"rtl", {p.rtl.disparity16, p.rtl.reliability, p.rtl.flags}},
+                     {"model", {p.model.disparity16, p.model.reliability, p.model.flags}}});
+      per_frame.push_back({{"frame_number", f.frame_number}, {"input", f.input_index},
+                           {"mismatches", f.mismatches}, {"header_ok", f.header_ok},
+                           {"cycles", f.cycles()}, {"first_mismatches", m}});
+    }
+    const nlohmann::json j = {
+        {"frames", report.frames.size()},
+        {"frames_sent", report.frames_sent},
+        {"frames_expected", report.frames_expected},
+        {"frames_rejected", report.frames_rejected},
+        {"mismatches", report.mismatches()},
+        {"cycles_per_frame", cycles_per_frame},
+        {"active_pixels", g.width * g.height},
+        {"cycles_per_pixel", cycles_per_frame / active},
+        {"num_units", g.num_units},
+        {"sim_cycles", report.cycles},
+        {"sim_seconds", report.seconds},
+        {"sim_cycles_per_second", speed},
+        {"sim_frames_per_second", fps},
+        {"ok", ok},
+        {"per_frame", per_frame}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    for (const auto& f : report.frames) {
+      std::printf("cosim: frame %u (input %d, mode %d): %lld mismatches%s, %llu cycles "
+                  "(%.3f per pixel)\n",
+                  f.frame_number, f.input_index, f.mode, static_cast<long long>(f.mismatches),
+                  f.header_ok ? "" : ", header parameters wrong",
+                  static_cast<unsigned long long>(f.cycles()),
+                  static_cast<double>(f.cycles()) / active);
+      for (const auto& p : f.first_mismatches)
+        std::printf("cosim:   (%d, %d): rtl disparity16 %u reliability %u flags 0x%02x, model "
+                    "%u %u 0x%02x\n",
+                    p.x, p.y, p.rtl.disparity16, p.rtl.reliability, p.rtl.flags,
+                    p.model.disparity16, p.model.reliability, p.model.flags);
+    }
+    if (report.frames_rejected > 0)
+      std::printf("cosim: the video decoder rejected %llu frame(s), last: %s\n",
+                  static_cast<unsigned long long>(report.frames_rejected),
+                  report.last_rejection.c_str());
+    std::printf("cosim: %zu of %d expected frames decoded, %lld mismatching pixels; %llu cycles "
+                "in %.2f s (%.0f cycles/s, %.2f frames/s)\n",
+                report.frames.size(), report.frames_expected,
+                static_cast<long long>(report.mismatches()),
+                static_cast<unsigned long long>(report.cycles), report.seconds, speed, fps);
+    if (!o.trace.empty()) std::printf("cosim: waveform in %s\n", o.trace.string().c_str());
+  }
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
+void add_cosim_command(CLI::App& app) {
+  auto opts = std::make_shared<CosimCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "cosim", "Run the engine RTL (Verilator) and compare every pixel with the model");
+  auto* seed = cmd->add_option("--seed", opts->seed,
+                               "Render random scenes SEED, SEED+1, ... as the input frames");
+  auto* left = cmd->add_option("LEFT", opts->left, "Left image (the engine's size)");
+  auto* right = cmd->add_option("RIGHT", opts->right, "Right image");
+  left->needs(right);
+  right->needs(left);
+  seed->excludes(left);
+  cmd->add_option("--frames", opts->frames, "Frames to stream (default 1)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--stall-prob", opts->stall_prob,
+                  "Probability that the camera pauses before a pixel")
+      ->check(CLI::Range(0.0, 0.99));
+  cmd->add_option("--reset-at", opts->reset_at, "Pulse the reset low at this clock cycle")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+  cmd->add_option("--line-blanking", opts->line_blanking,
+                  "Camera clocks without a pixel between lines (default 8)")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option("--frame-blanking", opts->frame_blanking,
+                  "Camera clocks without a pixel between frames (default 64)")
+      ->check(CLI::Range(0, 10000000));
+  cmd->add_option("--config", opts->config, "JSON file of stereo parameters, written over the bus");
+  cmd->add_option("--trace", opts->trace, "Write an FST waveform (GTKWave opens it)");
+  cmd->add_flag("--json", opts->json, "Print one JSON line");
+  cmd->callback([opts] {
+    if (!opts->seed && opts->left.empty()) throw CLI::RequiredError("--seed or LEFT RIGHT");
+    // Exit status 1: the RTL and the model disagree (or frames are missing).
+    if (run_cosim(*opts) != 0) throw CLI::RuntimeError(1);
+  });
+}
+
+}  // namespace stereowalk::cli

@@ -1,0 +1,43 @@
+# Co-simulation of the engine RTL (Verilator) against the model.
+
+# ---- stereowalk_cosim_bus: the 8051 bus driver (header-only) ------------------------------------
+# McuBusDriver<Top> (include/stereowalk/cosim/mcu_bus_driver.hpp) drives a Verilated model's
+# mcu_* pins with MOVX reads and writes, timed as rtl/stereo_mcu_bus.sv requires.
+add_library(stereowalk_cosim_bus INTERFACE)
+add_library(stereowalk::cosim_bus ALIAS stereowalk_cosim_bus)
+target_include_directories(stereowalk_cosim_bus INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# ---- end of stereowalk_cosim_bus -----------------------------------------------------------------
+
+# ---- stereowalk_cosim: the Verilated engine, driven and checked against the model -------------
+# The engine's synthesis parameters (the defaults are the paper's: 352x288, 64 units).
+set(STEREOWALK_ENGINE_WIDTH 352 CACHE STRING "Engine image width (RTL parameter Width)")
+set(STEREOWALK_ENGINE_HEIGHT 288 CACHE STRING "Engine image height (RTL parameter Height)")
+set(STEREOWALK_ENGINE_UNITS 64 CACHE STRING "Parallel matching units (RTL parameter NumUnits)")
+set(_engine_params -GWidth=${STEREOWALK_ENGINE_WIDTH} -GHeight=${STEREOWALK_ENGINE_HEIGHT}
+    -GWindow=${STEREOWALK_WINDOW} -GNumUnits=${STEREOWALK_ENGINE_UNITS}
+    "-GLutFile=\"${STEREOWALK_HW_TABLES_DIR}/stereo_rsqrt_lut.memh\"")
+
+# The verilated engine: compiled without the project's warnings (Verilator's runtime is not
+# -Wextra clean) and seen as a system library by its users. Randomized X and reset values (the
+# testbench seeds them) so that nothing depends on an uninitialized register.
+add_library(stereowalk_engine_rtl STATIC)
+set_target_properties(stereowalk_engine_rtl PROPERTIES SYSTEM ON)
+add_dependencies(stereowalk_engine_rtl stereowalk_hw_tables stereowalk_regs_rtl)
+verilate(stereowalk_engine_rtl
+  PREFIX Vstereo_engine
+  TOP_MODULE stereo_engine
+  SOURCES ${STEREOWALK_RTL_DIR}/lint.vlt ${STEREOWALK_ENGINE_SOURCES}
+  INCLUDE_DIRS ${STEREOWALK_HW_TABLES_DIR}
+  TRACE_FST
+  VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -O3 ${_engine_params})
+
+add_library(stereowalk_cosim STATIC src/engine_cosim.cpp)
+target_include_directories(stereowalk_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(stereowalk_cosim
+  PUBLIC stereowalk_hls stereowalk_video
+  PRIVATE stereowalk_engine_rtl stereowalk_cosim_bus stereowalk_regmap stereowalk_warnings)
+target_compile_definitions(stereowalk_cosim PRIVATE
+  STEREOWALK_ENGINE_WIDTH=${STEREOWALK_ENGINE_WIDTH}
+  STEREOWALK_ENGINE_HEIGHT=${STEREOWALK_ENGINE_HEIGHT}
+  STEREOWALK_ENGINE_WINDOW=${STEREOWALK_WINDOW}
+  STEREOWALK_ENGINE_UNITS=${STEREOWALK_ENGINE_UNITS})

@@ -1,0 +1,418 @@
+#include "stereowalk/cosim/engine_cosim.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <tuple>
+#include <random>
+#include <stdexcept>
+#include <utility>
+
+#include <verilated.h>
+#include <verilated_fst_c.h>
+
+#include "Vstereo_engine.h"
+#include "stereowalk/cosim/mcu_bus_driver.hpp"
+#include "stereowalk/regmap/stereo_regs.hpp"
+
+namespace stereowalk::cosim {
+
+namespace rm = regmap;
+
+EngineGeometry engine_geometry() {
+  return {STEREOWALK_ENGINE_WIDTH, STEREOWALK_ENGINE_HEIGHT, STEREOWALK_ENGINE_WINDOW,
+          STEREOWALK_ENGINE_UNITS};
+}
+
+std::int64_t CosimReport::mismatches() const {
+  std::int64_t n = 0;
+  for (const auto& f : frames) n += f.mismatches;
+  return n;
+}
+
+bool CosimReport::ok() const {
+  if (static_cast<int>(frames.size()) != frames_expected) return false;
+  return std::all_of(frames.begin(), frames.end(),
+                     [](const FrameReport& f) { return f.mismatches == 0 && f.header_ok; });
+}
+
+std::vector<ScheduledWrite> parameter_writes(const hls::EngineParams& p, int mode, int frame,
+                                             int pixel) {
+  auto w = [&](const rm::FieldInfo& f, unsigned v) {
+    return ScheduledWrite{frame, pixel, f.address, static_cast<std::uint8_t>(v << f.lsb)};
+  };
+  return {w(rm::kDispMin, p.disp_min),           w(rm::kDispMax, p.disp_max),
+          w(rm::kTextureMin, p.texture_min),     w(rm::kScoreMin, p.score_min),
+          w(rm::kAmbiguityMin, p.ambiguity_min), w(rm::kReliabilityMin, p.reliability_min),
+          w(rm::kOutputMode, static_cast<unsigned>(mode))};
+}
+
+namespace {
+
+// The software view of the registers, and what a frame start makes of the shadowed ones (the
+// RTL's rule: every field in its range and DISP_MAX >= DISP_MIN + 2, else the previous set).
+class ParamMirror {
+ public:
+  ParamMirror() {
+    for (const auto& f : rm::kFields)
+      if (f.access == rm::Access::kReadWrite)
+        reg_[f.address] = static_cast<std::uint8_t>(reg_[f.address] | (f.reset << f.lsb));
+  }
+  void write(std::uint8_t address, std::uint8_t value) {
+    for (const auto& f : rm::kFields)
+      if (f.address == address && f.access == rm::Access::kReadWrite)
+        reg_[address] = static_cast<std::uint8_t>((reg_[address] & ~f.mask()) | (value & f.mask()));
+  }
+  bool enabled() const { return field(rm::kCtrlEnable) != 0; }
+  void commit() {
+    bool ok = true;
+    for (const rm::FieldInfo* f : {&rm::kDispMin, &rm::kDispMax, &rm::kTextureMin, &rm::kScoreMin,
+                                   &rm::kAmbiguityMin, &rm::kReliabilityMin, &rm::kOutputMode}) {
+      const unsigned v = field(*f);
+      ok = ok && v >= f->min && v <= f->max;
+    }
+    ok = ok && field(rm::kDispMax) >= field(rm::kDispMin) + 2;
+    if (!ok) return;
+    auto u8 = [&](const rm::FieldInfo& f) { return static_cast<std::uint8_t>(field(f)); };
+    active_ = hls::EngineParams{u8(rm::kDispMin),     u8(rm::kDispMax),
+                                u8(rm::kTextureMin),  u8(rm::kScoreMin),
+                                u8(rm::kAmbiguityMin), u8(rm::kReliabilityMin)};
+    active_mode_ = static_cast<int>(field(rm::kOutputMode));
+  }
+  const hls::EngineParams& active() const { return active_; }
+  int active_mode() const { return active_mode_; }
+
+ private:
+  unsigned field(const rm::FieldInfo& f) const {
+    return (reg_[f.address] >> f.lsb) & ((1u << f.width) - 1u);
+  }
+  std::array<std::uint8_t, 256> reg_{};
+  hls::EngineParams active_ = hls::EngineParams::defaults();
+  int active_mode_ = static_cast<int>(rm::kOutputMode.reset);
+};
+
+struct StartedFrame {
+  int input_index;
+  std::uint64_t first_pixel_cycle;
+  hls::EngineParams params;
+  int mode;
+};
+
+struct DecodedFrame {
+  video::VideoFrame frame;
+  std::uint64_t cycle;  // the cycle of its last word
+  int epoch;
+};
+
+hls::PixelOut pixel(const hls::DisparityFrame& f, int x, int y) {
+  return {f.disparity16.at(x, y), f.reliability.at(x, y), f.flags.at(x, y)};
+}
+
+// Compares one decoded frame with what the model says it must be.
+void compare(FrameReport& r, const video::VideoFrame& got, const hls::DisparityFrame& want) {
+  const int w = want.flags.width(), h = want.flags.height();
+  if (got.disparity.flags.width() != w || got.disparity.flags.height() != h) {
+    r.mismatches = static_cast<std::int64_t>(w) * h;
+    return;
+  }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const hls::PixelOut a = pixel(got.disparity, x, y), b = pixel(want, x, y);
+      if (a == b) continue;
+      if (++r.mismatches <= 10) r.first_mismatches.push_back({x, y, a, b});
+    }
+}
+
+}  // namespace
+
+class EngineCosim::Impl {
+ public:
+  explicit Impl(CosimOptions o)
+      : options_(std::move(o)), rng_(options_.seed), bus_(options_.bus_strobe_cycles),
+        context_(std::make_unique<VerilatedContext>()) {
+    context_->randReset(2);  // every register and RAM word starts random
+    context_->randSeed(static_cast<int>(options_.seed & 0x7fffffff));
+    if (!options_.trace_path.empty()) context_->traceEverOn(true);
+    top_ = std::make_unique<Vstereo_engine>(context_.get());
+    if (!options_.trace_path.empty()) {
+      trace_ = std::make_unique<VerilatedFstC>();
+      top_->trace(trace_.get(), 99);
+      trace_->open(options_.trace_path.c_str());
+      if (!trace_->isOpen()) throw std::runtime_error("cannot open trace file " + options_.trace_path);
+    }
+    top_->clk_i = 0;
+    top_->rst_ni = 0;
+    idle_inputs();
+    top_->eval();
+    for (int i = 0; i < 4; ++i) cycle();
+    top_->rst_ni = 1;
+    for (int i = 0; i < 4; ++i) cycle();
+  }
+
+  ~Impl() {
+    top_->final();
+    if (trace_) trace_->close();
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  CosimReport run(const std::vector<FramePair>& frames, const std::vector<ScheduledWrite>& writes);
+
+  std::uint8_t read_register(std::uint8_t address) {
+    bus_.queue_read(address);
+    while (!bus_.idle()) idle_cycle();
+    const std::uint8_t v = bus_.completed_reads().back();
+    bus_.clear_reads();
+    return v;
+  }
+
+ private:
+  // Garbage on every camera input while not valid: the engine must ignore it.
+  void idle_inputs() {
+    top_->cam_valid_i = 0;
+    top_->cam_frame_start_i = rng_() & 1;
+    top_->cam_line_start_i = rng_() & 1;
+    top_->cam_left_i = rng_() & 0xff;
+    top_->cam_right_i = rng_() & 0xff;
+  }
+  void idle_cycle() {
+    idle_inputs();
+    cycle();
+  }
+
+  // One clock: inputs set before it are sampled at the rising edge; the video word and bus
+  // data are read after it. A scheduled reset pulls rst_ni low between edges.
+  void cycle() {
+    bus_.drive(*top_);
+    if (options_.reset_at >= 0 && cycle_ == static_cast<std::uint64_t>(options_.reset_at)) {
+      top_->rst_ni = 0;
+      reset_until_ = cycle_ + static_cast<std::uint64_t>(std::max(1, options_.reset_cycles));
+      in_reset_ = true;
+    }
+    top_->eval();
+    if (trace_) trace_->dump(context_->time());
+    context_->timeInc(1);
+    top_->clk_i = 1;
+    top_->eval();
+    if (trace_) trace_->dump(context_->time());
+    context_->timeInc(1);
+    if (top_->video_valid_o) {
+      const std::uint32_t w = top_->video_data_o;
+      const std::array<std::uint8_t, 4> b{
+          static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(w >> 8),
+          static_cast<std::uint8_t>(w >> 16), static_cast<std::uint8_t>(w >> 24)};
+      decoder_.push(b);
+      while (auto f = decoder_.next_frame()) decoded_.push_back({std::move(*f), cycle_, epoch_});
+    }
+    bus_.sample(*top_);
+    top_->clk_i = 0;
+    top_->eval();
+    ++cycle_;
+    if (in_reset_ && cycle_ >= reset_until_) {
+      top_->rst_ni = 1;
+      in_reset_ = false;
+      // A new epoch: the engine numbers frames from 0 again, and leaves reset two edges later.
+      ++epoch_;
+      epoch_start_ = cycle_ + 2;
+      started_.emplace_back();
+    }
+  }
+
+  // Puts the writes due at (frame, pixel) on the bus; the mirror follows at once (frame starts
+  // wait for the bus, so no frame starts while a write is under way).
+  void start_due_writes(int frame, int pixel) {
+    while (next_write_ < writes_.size()) {
+      const ScheduledWrite& w = writes_[next_write_];
+      if (w.frame > frame || (w.frame == frame && w.pixel > pixel)) break;
+      bus_.queue_write(w.address, w.value);
+      mirror_.write(w.address, w.value);
+      ++next_write_;
+    }
+  }
+
+  void send_pixel(const FramePair& f, int k, int i, int width);
+  FrameReport report_frame(const DecodedFrame& d, const std::vector<FramePair>& frames);
+
+  CosimOptions options_;
+  std::mt19937_64 rng_;
+  McuBusDriver<Vstereo_engine> bus_;
+  std::unique_ptr<VerilatedContext> context_;
+  std::unique_ptr<Vstereo_engine> top_;
+  std::unique_ptr<VerilatedFstC> trace_;
+  video::Bt656Decoder decoder_;
+  ParamMirror mirror_;
+  std::vector<ScheduledWrite> writes_;
+  std::size_t next_write_ = 0;
+  std::uint64_t cycle_ = 0;
+  bool in_reset_ = false;
+  std::uint64_t reset_until_ = 0;
+  int epoch_ = 0;
+  std::uint64_t epoch_start_ = 0;
+  std::vector<std::vector<StartedFrame>> started_{1};  // per epoch, by frame number
+  std::vector<DecodedFrame> decoded_;
+  std::vector<std::tuple<int, hls::EngineParams, hls::DisparityFrame>> model_cache_;
+};
+
+void EngineCosim::Impl::send_pixel(const FramePair& f, int k, int i, int width) {
+  const int x = i % width, y = i / width;
+  std::bernoulli_distribution stall(options_.stall_prob);
+  while (options_.stall_prob > 0 && stall(rng_)) idle_cycle();
+  if (i == 0) {
+    while (!bus_.idle()) idle_cycle();  // a frame never starts during a register write
+  }
+  top_->cam_valid_i = 1;
+  top_->cam_frame_start_i = i == 0;
+  top_->cam_line_start_i = x == 0;
+  top_->cam_left_i = f.left.at(x, y);
+  top_->cam_right_i = f.right.at(x, y);
+  // The pixel stays until the engine takes it (cam_ready_o before the rising edge).
+  for (;;) {
+    top_->eval();
+    const bool ready = top_->cam_ready_o != 0;
+    const bool counts = ready && !in_reset_ && cycle_ >= epoch_start_;
+    const std::uint64_t c = cycle_;
+    cycle();
+    if (i == 0 && counts) {
+      mirror_.commit();
+      if (mirror_.enabled())
+        started_[epoch_].push_back({k, c, mirror_.active(), mirror_.active_mode()});
+    }
+    if (ready) return;
+  }
+}
+
+FrameReport EngineCosim::Impl::report_frame(const DecodedFrame& d,
+                                            const std::vector<FramePair>& frames) {
+  const EngineGeometry g = engine_geometry();
+  FrameReport r;
+  r.frame = d.frame;
+  r.frame_number = d.frame.header.frame_number;
+  r.mode = d.frame.header.mode;
+  r.last_word_cycle = d.cycle;
+  const auto& epoch = started_[d.epoch];
+  if (r.frame_number >= epoch.size()) {
+    // A frame the engine says it started but the camera never sent: everything is wrong.
+    r.header_ok = false;
+    r.mismatches = static_cast<std::int64_t>(g.width) * g.height;
+    return r;
+  }
+  const StartedFrame& s = epoch[r.frame_number];
+  r.input_index = s.input_index;
+  r.params = s.params;
+  r.first_pixel_cycle = s.first_pixel_cycle;
+  const video::FrameHeader& h = d.frame.header;
+  r.header_ok = h.params == s.params && h.mode == s.mode && h.width == g.width &&
+                h.height == g.height && h.window == g.window;
+  const FramePair& in = frames[static_cast<std::size_t>(s.input_index)];
+  if (s.mode == video::kModeDisparity) {
+    auto it = std::find_if(model_cache_.begin(), model_cache_.end(), [&](const auto& c) {
+      return std::get<0>(c) == s.input_index && std::get<1>(c) == s.params;
+    });
+    if (it == model_cache_.end()) {
+      model_cache_.emplace_back(s.input_index, s.params,
+                                hls::compute_disparity(in.left, in.right, s.params, g.window));
+      it = std::prev(model_cache_.end());
+    }
+    compare(r, d.frame, std::get<2>(*it));
+  } else if (s.mode == video::kModeTestPattern) {
+    video::FrameHeader want = h;
+    want.frame_number = r.frame_number;
+    compare(r, d.frame, video::test_pattern(want));
+  } else {
+    const auto& luma = d.frame.luma;
+    if (luma.width() != g.width || luma.height() != g.height) {
+      r.mismatches = static_cast<std::int64_t>(g.width) * g.height;
+    } else {
+      for (int y = 0; y < g.height; ++y)
+        for (int x = 0; x < g.width; ++x) {
+          const int want = std::clamp<int>(in.left.at(x, y), 1, 254);
+          if (luma.at(x, y) == want) continue;
+          if (++r.mismatches <= 10)
+            r.first_mismatches.push_back({x, y, {luma.at(x, y), 0, 0},
+                                          {static_cast<std::uint16_t>(want), 0, 0}});
+        }
+    }
+  }
+  return r;
+}
+
+CosimReport EngineCosim::Impl::run(const std::vector<FramePair>& frames,
+                                   const std::vector<ScheduledWrite>& writes) {
+  const EngineGeometry g = engine_geometry();
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto& f = frames[i];
+    if (f.left.width() != g.width || f.left.height() != g.height || f.right.width() != g.width ||
+        f.right.height() != g.height)
+      throw std::invalid_argument("frame " + std::to_string(i) + " is " +
+                                  std::to_string(f.left.width()) + "x" +
+                                  std::to_string(f.left.height()) + ", the engine takes " +
+                                  std::to_string(g.width) + "x" + std::to_string(g.height));
+  }
+  writes_ = writes;
+  std::stable_sort(writes_.begin(), writes_.end(), [](const auto& a, const auto& b) {
+    return std::pair{a.frame, a.pixel} < std::pair{b.frame, b.pixel};
+  });
+  next_write_ = 0;
+  decoded_.clear();
+  started_.assign(1, {});
+  epoch_ = 0;
+  model_cache_.clear();
+
+  CosimReport report;
+  report.frames_sent = static_cast<int>(frames.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t cycle0 = cycle_;
+
+  start_due_writes(-1, 0);
+  while (!bus_.idle()) idle_cycle();
+  const int pixels = g.width * g.height;
+  for (int k = 0; k < static_cast<int>(frames.size()); ++k) {
+    for (int i = 0; i < pixels; ++i) {
+      start_due_writes(k, i);
+      if (i % g.width == 0) {
+        const int blank = i == 0 ? (k == 0 ? 0 : options_.frame_blanking) : options_.line_blanking;
+        for (int b = 0; b < blank; ++b) idle_cycle();
+      }
+      send_pixel(frames[k], k, i, g.width);
+    }
+  }
+  start_due_writes(static_cast<int>(frames.size()), 0);
+
+  // Frames that must come out: all started in the current epoch, and those of earlier epochs
+  // that did (a reset cuts the rest).
+  auto expected = [&] {
+    int n = static_cast<int>(started_[epoch_].size());
+    for (const auto& d : decoded_)
+      if (d.epoch != epoch_) ++n;
+    return n;
+  };
+  auto decoded_now = [&] { return static_cast<int>(decoded_.size()); };
+  // The last frame's output follows its input by a few rows; allow a whole frame and more.
+  const std::uint64_t deadline =
+      cycle_ + 2 * static_cast<std::uint64_t>(g.width + 2) * (g.height + 1) + 10000;
+  while (cycle_ < deadline && (decoded_now() < expected() || !bus_.idle())) idle_cycle();
+  for (int i = 0; i < 16; ++i) idle_cycle();  // anything unexpected still coming
+  decoder_.end_of_stream();
+
+  report.frames_expected = expected();
+  report.cycles = cycle_ - cycle0;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& d : decoded_) report.frames.push_back(report_frame(d, frames));
+  report.frames_rejected = decoder_.frames_rejected();
+  report.last_rejection = decoder_.last_rejection();
+  return report;
+}
+
+EngineCosim::EngineCosim(CosimOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
+EngineCosim::~EngineCosim() = default;
+
+CosimReport EngineCosim::run(const std::vector<FramePair>& frames,
+                             const std::vector<ScheduledWrite>& writes) {
+  return impl_->run(frames, writes);
+}
+
+std::uint8_t EngineCosim::read_register(std::uint8_t address) {
+  return impl_->read_register(address);
+}
+
+}  // namespace stereowalk::cosim

@@ -1,0 +1,219 @@
+// The whole engine (rtl/stereo_engine.sv, Verilated) through its camera port, microcontroller
+// bus and video stream, decoded by the host's decoder, against the model on every pixel:
+// rendered scenes, Middlebury pairs cropped/padded to the engine's size, noise, black, white and
+// saturated frames, random camera stalls, a reset in mid-frame, a parameter change in mid-frame,
+// the other output modes, and the registers as the microcontroller reads them.
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../common/test_seed.hpp"
+#include "stereowalk/cosim/engine_cosim.hpp"
+#include "stereowalk/io/image_io.hpp"
+#include "stereowalk/regmap/stereo_regs.hpp"
+#include "stereowalk/scene/renderer.hpp"
+#include "stereowalk/scene/scenes.hpp"
+
+namespace {
+
+namespace cosim = stereowalk::cosim;
+namespace hls = stereowalk::hls;
+namespace rm = stereowalk::regmap;
+using Image = stereowalk::Plane<std::uint8_t>;
+using stereowalk::test::test_seed;
+
+const cosim::EngineGeometry kGeometry = cosim::engine_geometry();
+
+// Every expected frame decoded and exact; `cut` frames may be rejected by the decoder (a reset
+// truncates the frame on the wire).
+void expect_clean(const cosim::CosimReport& r, const std::string& what, std::uint64_t cut = 0) {
+  EXPECT_EQ(static_cast<int>(r.frames.size()), r.frames_expected) << what;
+  EXPECT_LE(r.frames_rejected, cut) << what << ": " << r.last_rejection;
+  for (const auto& f : r.frames) {
+    EXPECT_TRUE(f.header_ok) << what << ": frame " << f.frame_number << " header";
+    EXPECT_EQ(f.mismatches, 0) << what << ": frame " << f.frame_number << " (input "
+                               << f.input_index << ")";
+    for (const auto& m : f.first_mismatches)
+      ADD_FAILURE() << what << ": (" << m.x << ", " << m.y << ") rtl " << m.rtl.disparity16 << "/"
+                    << int{m.rtl.reliability} << "/" << int{m.rtl.flags} << " model "
+                    << m.model.disparity16 << "/" << int{m.model.reliability} << "/"
+                    << int{m.model.flags};
+  }
+}
+
+cosim::FramePair rendered(std::uint64_t seed) {
+  const auto rig = stereowalk::scene::make_head_rig();
+  const auto pair = stereowalk::scene::render(stereowalk::scene::make_random_scene(seed), rig, {},
+                                              seed, 2);
+  return {pair.left, pair.right};
+}
+
+// The image cropped (centre) or padded (edge pixels repeated) to the engine's size.
+Image fit(const Image& in) {
+  Image out(kGeometry.width, kGeometry.height);
+  const int ox = (in.width() - kGeometry.width) / 2, oy = (in.height() - kGeometry.height) / 2;
+  for (int y = 0; y < kGeometry.height; ++y)
+    for (int x = 0; x < kGeometry.width; ++x)
+      out.at(x, y) = in.at(std::clamp(x + ox, 0, in.width() - 1), std::clamp(y + oy, 0, in.height() - 1));
+  return out;
+}
+
+cosim::FramePair filled(std::uint8_t l, std::uint8_t r) {
+  return {Image(kGeometry.width, kGeometry.height, l), Image(kGeometry.width, kGeometry.height, r)};
+}
+
+cosim::FramePair noise(std::mt19937_64& rng) {
+  cosim::FramePair p = filled(0, 0);
+  for (std::size_t i = 0; i < p.left.size(); ++i) {
+    p.left.data()[i] = static_cast<std::uint8_t>(rng());
+    p.right.data()[i] = static_cast<std::uint8_t>(rng());
+  }
+  return p;
+}
+
+TEST(EngineCosim, RenderedScenesBitExactAtOnePixelPerClock) {
+  const std::uint64_t seed = test_seed(41);
+  cosim::CosimOptions o;
+  o.seed = seed;
+  o.line_blanking = 0;  // pixels presented every clock within a frame
+  cosim::EngineCosim sim(o);
+  const auto report = sim.run({rendered(seed), rendered(seed + 1)});
+  expect_clean(report, "rendered");
+  const double active = static_cast<double>(kGeometry.width) * kGeometry.height;
+  for (const auto& f : report.frames) {
+    const double ratio = static_cast<double>(f.cycles()) / active;
+    std::cout << "frame " << f.frame_number << ": " << f.cycles() << " cycles, "
+              << ratio << " per pixel\n";
+    if (kGeometry.num_units == hls::kMaxDisparities) {
+      EXPECT_LE(ratio, 1.05);
+    }
+  }
+  std::cout << "simulation: " << static_cast<double>(report.cycles) / report.seconds
+            << " cycles/s\n";
+}
+
+TEST(EngineCosim, MiddleburyPairsBitExact) {
+  const std::uint64_t seed = test_seed(42);
+  std::vector<cosim::FramePair> frames;
+  for (const char* name : {"tsukuba/left.ppm", "venus/left.ppm", "cones/left.png"}) {
+    const std::filesystem::path left = std::filesystem::path(STEREOWALK_TEST_DATA) / "middlebury" / name;
+    std::filesystem::path right = left;
+    right.replace_filename("right" + left.extension().string());
+    frames.push_back({fit(stereowalk::io::read_luma(left)), fit(stereowalk::io::read_luma(right))});
+  }
+  cosim::CosimOptions o;
+  o.seed = seed;
+  cosim::EngineCosim sim(o);
+  // Tsukuba with the defaults, the others with the dense operating point.
+  hls::EngineParams dense = hls::EngineParams::defaults();
+  dense.score_min = 64;
+  dense.ambiguity_min = 4;
+  dense.reliability_min = 0;
+  dense.texture_min = 2;
+  auto writes = cosim::parameter_writes(dense, 0, 1, 100);
+  expect_clean(sim.run(frames, writes), "middlebury");
+}
+
+TEST(EngineCosim, FlatSaturatedAndNoiseFramesWithStalls) {
+  for (const double stall : {0.05, 0.3}) {
+    const std::uint64_t seed = test_seed(43) + static_cast<std::uint64_t>(stall * 100);
+    std::cout << "stall probability " << stall << ", seed " << seed << "\n";
+    std::mt19937_64 rng(seed);
+    cosim::CosimOptions o;
+    o.seed = seed;
+    o.stall_prob = stall;
+    o.line_blanking = static_cast<int>(rng() % 20);
+    o.frame_blanking = static_cast<int>(rng() % 2000);
+    cosim::EngineCosim sim(o);
+    const std::vector<cosim::FramePair> frames = {filled(0, 0), filled(255, 255), filled(255, 0),
+                                                  noise(rng)};
+    expect_clean(sim.run(frames), "flat/saturated/noise, stall " + std::to_string(stall));
+  }
+}
+
+// A reset pulse (asynchronous) in the middle of the second frame: that frame is lost, the
+// engine resynchronizes at the next frame start and the third frame is exact.
+TEST(EngineCosim, ResetInMidFrameResynchronizes) {
+  const std::uint64_t seed = test_seed(44);
+  cosim::CosimOptions o;
+  o.seed = seed;
+  const std::int64_t frame_cycles = static_cast<std::int64_t>(kGeometry.width + o.line_blanking) *
+                                    kGeometry.height;
+  o.reset_at = frame_cycles + frame_cycles / 3 + static_cast<std::int64_t>(seed % 1000);
+  std::cout << "reset at cycle " << o.reset_at << "\n";
+  cosim::EngineCosim sim(o);
+  std::mt19937_64 rng(seed);
+  const auto report = sim.run({rendered(seed), noise(rng), rendered(seed + 2)});
+  expect_clean(report, "reset", 1);  // the frame on the wire when the reset came
+  std::cout << "rejected by the decoder: " << report.frames_rejected << " (" << report.last_rejection
+            << ")\n";
+  ASSERT_FALSE(report.frames.empty());
+  EXPECT_EQ(report.frames.back().input_index, 2) << "the frame after the reset";
+}
+
+// Parameters written while a frame runs: that frame keeps the old ones, the next takes the new.
+TEST(EngineCosim, ParameterChangeInMidFrameTakesEffectAtTheNextFrame) {
+  const std::uint64_t seed = test_seed(45);
+  cosim::CosimOptions o;
+  o.seed = seed;
+  cosim::EngineCosim sim(o);
+  hls::EngineParams p = hls::EngineParams::defaults();
+  p.disp_min = 5;
+  p.disp_max = 40;
+  p.score_min = 90;
+  const int mid = kGeometry.width * kGeometry.height / 2;
+  const auto frame = rendered(seed);
+  const auto report = sim.run({frame, frame}, cosim::parameter_writes(p, 0, 0, mid));
+  expect_clean(report, "mid-frame change");
+  ASSERT_EQ(report.frames.size(), 2u);
+  EXPECT_EQ(report.frames[0].frame.header.params, hls::EngineParams::defaults());
+  EXPECT_EQ(report.frames[1].frame.header.params, p);
+  EXPECT_NE(report.frames[0].frame.disparity.flags, report.frames[1].frame.disparity.flags);
+}
+
+// An inconsistent set (DISP_MAX < DISP_MIN + 2) is refused at the frame start: the frame keeps
+// the previous set and STATUS.PARAMS_REJECTED goes up. Then the other output modes.
+TEST(EngineCosim, RejectedParametersAndOutputModes) {
+  const std::uint64_t seed = test_seed(46);
+  cosim::CosimOptions o;
+  o.seed = seed;
+  cosim::EngineCosim sim(o);
+  const auto frame = rendered(seed);
+  std::vector<cosim::ScheduledWrite> writes = {
+      {0, 10, rm::kDispMin.address, 30}, {0, 11, rm::kDispMax.address, 31},  // rejected at frame 1
+      {1, 10, rm::kDispMin.address, 0}, {1, 11, rm::kDispMax.address, 63},
+      {1, 12, rm::kOutputMode.address, 1},                                     // frame 2: luma
+      {2, 10, rm::kOutputMode.address, 2}};                                    // frame 3: pattern
+  const auto report = sim.run({frame, frame, frame, frame}, writes);
+  expect_clean(report, "modes");
+  ASSERT_EQ(report.frames.size(), 4u);
+  EXPECT_EQ(report.frames[1].frame.header.params, hls::EngineParams::defaults());
+  EXPECT_EQ(report.frames[2].mode, 1);
+  EXPECT_EQ(report.frames[3].mode, 2);
+  const std::uint8_t status = sim.read_register(rm::kStatusParamsRejected.address);
+  EXPECT_NE(status & rm::kStatusParamsRejected.mask(), 0) << "status " << int{status};
+  EXPECT_NE(report.frames[2].frame.header.status & rm::kStatusParamsRejected.mask(), 0);
+}
+
+TEST(EngineCosim, RegistersReadBackOverTheBus) {
+  cosim::CosimOptions o;
+  o.seed = test_seed(47);
+  cosim::EngineCosim sim(o);
+  EXPECT_EQ(sim.read_register(rm::kId.address), rm::kId.reset);
+  EXPECT_EQ(sim.read_register(rm::kVersion.address), rm::kVersion.reset);
+  EXPECT_EQ(sim.read_register(rm::kWindow.address), kGeometry.window);
+  EXPECT_EQ(sim.read_register(rm::kNumUnits.address), kGeometry.num_units);
+  const auto frame = filled(10, 10);
+  (void)sim.run({frame, frame, frame});
+  const int lo = sim.read_register(rm::kFrameCountLo.address);
+  const int hi = sim.read_register(rm::kFrameCountHi.address);
+  EXPECT_EQ(lo + 256 * hi, 3);
+}
+
+}  // namespace

@@ -1,0 +1,310 @@
+// rtl/stereo_core.sv with rtl/stereo_input_sync.sv (tests/rtl/tb_stereo_core.sv) against
+// hls::compute_disparity, pixel by pixel: synthetic stereo pairs, flat and saturated frames,
+// random parameters per frame (the bank switch between back-to-back frames), random camera
+// stalls, frames cut short, and garbage on idle inputs. The frame size and unit count are the
+// -G parameters of the verilated test top (STEREOWALK_TB_*).
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <verilated.h>
+
+#include "Vtb_stereo_core.h"
+#include "rtl_sim.hpp"
+#include "stereowalk/hls/stereo_model.hpp"
+
+namespace {
+
+namespace hls = stereowalk::hls;
+using Image = stereowalk::Plane<std::uint8_t>;
+
+constexpr int kWidth = STEREOWALK_TB_WIDTH;
+constexpr int kHeight = STEREOWALK_TB_HEIGHT;
+constexpr int kWindow = STEREOWALK_TB_WINDOW;
+constexpr int kUnits = STEREOWALK_TB_UNITS;
+constexpr int kPasses = hls::kMaxDisparities / kUnits;
+
+struct Pair {
+  Image left{kWidth, kHeight};
+  Image right{kWidth, kHeight};
+};
+
+// A textured left image and a right image shifted by a piecewise-constant disparity, with a
+// little noise and a gain/offset difference: real correlation peaks, occlusions, sub-pixel
+// positions (the shift changes across the image).
+Pair synthetic_pair(std::mt19937_64& rng) {
+  Pair p;
+  std::uniform_int_distribution<int> pix(0, 255), noise(-3, 3);
+  Image wide(kWidth + 80, kHeight);
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < wide.width(); ++x) {
+      const int smooth = (x > 0 ? wide.at(x - 1, y) : 128);
+      wide.at(x, y) = static_cast<std::uint8_t>((pix(rng) + 3 * smooth) / 4);
+    }
+  const int d0 = static_cast<int>(rng() % 40) + 2, d1 = static_cast<int>(rng() % 60) + 1;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      p.left.at(x, y) = wide.at(x + 70, y);
+      const int d = (x < kWidth / 2) ? d0 : d1;
+      const int v = wide.at(std::clamp(x + 70 + d, 0, wide.width() - 1), y);
+      p.right.at(x, y) = static_cast<std::uint8_t>(std::clamp(v * 9 / 8 - 5 + noise(rng), 0, 255));
+    }
+  // The right image is the left seen from further right: R(x) = L(x + d) ~ here the roles are
+  // swapped so that L(x) matches R(x - d).
+  std::swap(p.left, p.right);
+  for (int y = 0; y < kHeight; ++y) {
+    std::reverse(p.left.row(y), p.left.row(y) + kWidth);
+    std::reverse(p.right.row(y), p.right.row(y) + kWidth);
+  }
+  return p;
+}
+
+Pair constant_pair(std::uint8_t l, std::uint8_t r) {
+  Pair p;
+  std::fill(p.left.data(), p.left.data() + p.left.size(), l);
+  std::fill(p.right.data(), p.right.data() + p.right.size(), r);
+  return p;
+}
+
+Pair noise_pair(std::mt19937_64& rng) {
+  Pair p;
+  for (std::size_t i = 0; i < p.left.size(); ++i) {
+    p.left.data()[i] = static_cast<std::uint8_t>(rng());
+    p.right.data()[i] = static_cast<std::uint8_t>(rng());
+  }
+  return p;
+}
+
+hls::EngineParams random_params(std::mt19937_64& rng) {
+  hls::EngineParams p = hls::EngineParams::defaults();
+  p.disp_min = static_cast<std::uint8_t>(rng() % 20);
+  p.disp_max = static_cast<std::uint8_t>(std::min<unsigned>(63, p.disp_min + 2 + rng() % 62));
+  p.texture_min = static_cast<std::uint8_t>(rng() % 8);
+  p.score_min = static_cast<std::uint8_t>(rng() % 256);
+  p.ambiguity_min = static_cast<std::uint8_t>(rng() % 64);
+  p.reliability_min = static_cast<std::uint8_t>(rng() % 64);
+  return p;
+}
+
+struct Result {
+  std::uint16_t disparity16;
+  std::uint8_t reliability;
+  std::uint8_t flags;
+};
+
+// Drives the test top cycle by cycle: one camera (stalls, blanking, garbage while idle) and a
+// collector of results.
+class CoreBench {
+ public:
+  explicit CoreBench(std::uint64_t seed)
+      : rng_(seed), context_(std::make_unique<VerilatedContext>()) {
+    context_->randReset(2);
+    context_->randSeed(static_cast<int>(seed & 0x7fffffff));
+    top_ = std::make_unique<Vtb_stereo_core>(context_.get());
+    top_->clk_i = 0;
+    top_->rst_ni = 0;
+    top_->enable_i = 1;
+    top_->soft_reset_i = 0;
+    idle();
+    top_->eval();
+    for (int i = 0; i < 3; ++i) clock();
+    top_->rst_ni = 1;
+    for (int i = 0; i < 3; ++i) clock();
+  }
+  ~CoreBench() { top_->final(); }
+
+  void set_params(const hls::EngineParams& p, int mode = 0) {
+    top_->mode_i = static_cast<std::uint8_t>(mode);
+    top_->disp_min_i = p.disp_min;
+    top_->disp_max_i = p.disp_max;
+    top_->texture_min_i = p.texture_min;
+    top_->score_min_i = p.score_min;
+    top_->ambiguity_min_i = p.ambiguity_min;
+    top_->reliability_min_i = p.reliability_min;
+  }
+
+  // Sends a frame (or its first `pixels` pixels); the parameter ports change to `next` a few
+  // pixels in, once the frame start has reached the core (the frame must keep its own).
+  void send(const Pair& f, double stall_prob, int line_blank, int pixels = kWidth * kHeight,
+            const hls::EngineParams* next = nullptr) {
+    std::bernoulli_distribution stall(stall_prob);
+    for (int i = 0; i < pixels; ++i) {
+      const int x = i % kWidth, y = i / kWidth;
+      if (x == 0)
+        for (int b = 0; b < line_blank; ++b) idle_clock();
+      while (stall_prob > 0 && stall(rng_)) idle_clock();
+      top_->cam_valid_i = 1;
+      top_->cam_frame_start_i = i == 0;
+      top_->cam_line_start_i = x == 0;
+      top_->cam_left_i = f.left.at(x, y);
+      top_->cam_right_i = f.right.at(x, y);
+      for (;;) {
+        top_->eval();
+        const bool ready = top_->cam_ready_o;
+        clock();
+        if (ready) break;
+      }
+      if (i == 3 && next) set_params(*next);  // the frame start has reached the core
+    }
+  }
+  // One valid pixel with the given markers.
+  void send_marked(bool frame_start, bool line_start) {
+    top_->cam_valid_i = 1;
+    top_->cam_frame_start_i = frame_start;
+    top_->cam_line_start_i = line_start;
+    clock();
+  }
+  void idle_clock() {
+    idle();
+    clock();
+  }
+  void drain(int cycles = 400) {
+    for (int i = 0; i < cycles * kPasses; ++i) idle_clock();
+  }
+  std::vector<Result> take_results() { return std::exchange(results_, {}); }
+  std::uint64_t cycles() const { return cycles_; }
+  Vtb_stereo_core& io() { return *top_; }
+
+ private:
+  void idle() {
+    top_->cam_valid_i = 0;
+    top_->cam_frame_start_i = rng_() & 1;
+    top_->cam_line_start_i = rng_() & 1;
+    top_->cam_left_i = rng_() & 0xff;
+    top_->cam_right_i = rng_() & 0xff;
+  }
+  void clock() {
+    top_->clk_i = 1;
+    top_->eval();
+    if (top_->result_valid_o) {
+      const std::uint32_t r = top_->result_o;
+      results_.push_back({static_cast<std::uint16_t>(r >> 16), static_cast<std::uint8_t>(r >> 8),
+                          static_cast<std::uint8_t>(r)});
+    }
+    top_->clk_i = 0;
+    top_->eval();
+    ++cycles_;
+  }
+
+  std::mt19937_64 rng_;
+  std::unique_ptr<VerilatedContext> context_;
+  std::unique_ptr<Vtb_stereo_core> top_;
+  std::vector<Result> results_;
+  std::uint64_t cycles_ = 0;
+};
+
+// Compares the results of one frame (raster order over the computed pixels) with the model.
+int compare(const std::vector<Result>& got, const Pair& f, const hls::EngineParams& params,
+            const char* what) {
+  const hls::DisparityFrame want = hls::compute_disparity(f.left, f.right, params, kWindow);
+  const int r = kWindow / 2;
+  const std::size_t expected = static_cast<std::size_t>(kWidth - 2 * r) * (kHeight - 2 * r);
+  EXPECT_EQ(got.size(), expected) << what;
+  int mismatches = 0;
+  std::size_t i = 0;
+  for (int y = r; y < kHeight - r; ++y)
+    for (int x = r; x < kWidth - r; ++x, ++i) {
+      if (i >= got.size()) return mismatches + 1;
+      const Result& g = got[i];
+      if (g.disparity16 == want.disparity16.at(x, y) && g.reliability == want.reliability.at(x, y) &&
+          g.flags == want.flags.at(x, y))
+        continue;
+      if (++mismatches <= 5)
+        ADD_FAILURE() << what << ": pixel (" << x << ", " << y << ") rtl " << g.disparity16 << "/"
+                      << int{g.reliability} << "/" << int{g.flags} << " model "
+                      << want.disparity16.at(x, y) << "/" << int{want.reliability.at(x, y)} << "/"
+                      << int{want.flags.at(x, y)};
+    }
+  return mismatches;
+}
+
+TEST(RtlCore, MatchesModelOnSyntheticPairsWithStalls) {
+  const std::uint64_t seed = stereowalk::rtl_test::test_seed(31);
+  std::mt19937_64 rng(seed);
+  CoreBench bench(seed);
+  for (int k = 0; k < 4; ++k) {
+    const Pair f = synthetic_pair(rng);
+    const hls::EngineParams p = k == 0 ? hls::EngineParams::defaults() : random_params(rng);
+    bench.set_params(p);
+    bench.send(f, k == 0 ? 0.0 : 0.05 * k, k % 2 == 0 ? 0 : 7);
+    bench.drain();
+    EXPECT_EQ(compare(bench.take_results(), f, p, "synthetic"), 0) << "frame " << k;
+  }
+}
+
+TEST(RtlCore, MatchesModelOnFlatNoiseAndSaturatedFrames) {
+  const std::uint64_t seed = stereowalk::rtl_test::test_seed(32);
+  std::mt19937_64 rng(seed);
+  CoreBench bench(seed);
+  const std::vector<std::pair<const char*, Pair>> frames = {
+      {"black", constant_pair(0, 0)},      {"white", constant_pair(255, 255)},
+      {"saturated", constant_pair(255, 0)}, {"noise", noise_pair(rng)},
+      {"noise2", noise_pair(rng)}};
+  for (const auto& [name, f] : frames) {
+    const hls::EngineParams p = random_params(rng);
+    bench.set_params(p);
+    bench.send(f, 0.02, 3);
+    bench.drain();
+    EXPECT_EQ(compare(bench.take_results(), f, p, name), 0);
+  }
+}
+
+// Back to back, each frame with its own parameters, set while the previous frame's last pixels
+// are still in the pipeline and changed again to garbage a few pixels into each frame.
+TEST(RtlCore, BackToBackFramesKeepTheirParameters) {
+  const std::uint64_t seed = stereowalk::rtl_test::test_seed(33);
+  std::mt19937_64 rng(seed);
+  CoreBench bench(seed);
+  std::vector<Pair> frames;
+  std::vector<hls::EngineParams> params;
+  for (int k = 0; k < 3; ++k) {
+    frames.push_back(synthetic_pair(rng));
+    params.push_back(random_params(rng));
+  }
+  const hls::EngineParams garbage = random_params(rng);
+  for (int k = 0; k < 3; ++k) {
+    bench.set_params(params[k]);
+    bench.send(frames[k], 0.0, 0, kWidth * kHeight, &garbage);
+  }
+  bench.drain();
+  const std::vector<Result> all = bench.take_results();
+  const std::size_t per = static_cast<std::size_t>(kWidth - kWindow + 1) * (kHeight - kWindow + 1);
+  ASSERT_EQ(all.size(), 3 * per);
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<Result> one(all.begin() + static_cast<std::ptrdiff_t>(k * per),
+                                  all.begin() + static_cast<std::ptrdiff_t>((k + 1) * per));
+    EXPECT_EQ(compare(one, frames[k], params[k], "back to back"), 0) << "frame " << k;
+  }
+}
+
+// A frame cut short by the next frame start, and one cut by a line start that comes too early:
+// both are dropped (flush, sync lost) and the following frame is exact.
+TEST(RtlCore, ResynchronizesAfterBrokenFrames) {
+  const std::uint64_t seed = stereowalk::rtl_test::test_seed(34);
+  std::mt19937_64 rng(seed);
+  CoreBench bench(seed);
+  const hls::EngineParams p = hls::EngineParams::defaults();
+  bench.set_params(p);
+  const Pair a = synthetic_pair(rng), b = synthetic_pair(rng);
+  bench.send(a, 0.0, 2, kWidth * (kHeight / 2) + 5);  // cut short by b's start
+  bench.drain();
+  (void)bench.take_results();  // a's rows computed so far
+  bench.send(b, 0.0, 2);
+  bench.drain();
+  EXPECT_EQ(compare(bench.take_results(), b, p, "after a short frame"), 0);
+
+  // A line of the wrong length: the camera starts a new line early.
+  const Pair c = synthetic_pair(rng);
+  bench.send(c, 0.0, 0, kWidth * 3 + 7);
+  bench.send_marked(false, true);  // a line start 7 pixels into line 3
+  bench.drain();
+  (void)bench.take_results();  // the broken frame's first rows may or may not have left
+  bench.send(b, 0.0, 1);
+  bench.drain();
+  EXPECT_EQ(compare(bench.take_results(), b, p, "after a short line"), 0);
+}
+
+}  // namespace
