@@ -44,6 +44,17 @@ set(STEREOWALK_HW_TABLES_DIR ${_hw_dir}
 set(STEREOWALK_HW_TABLES ${_hw_outputs} CACHE INTERNAL "The generated RTL include and table")
 set(STEREOWALK_RTL_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "RTL sources and lint.vlt")
 
+# A static library for a verilate()d model: compiled without the project's warnings
+# (Verilator's runtime is not -Wextra clean), seen as a system library by its users, always
+# optimized and never instrumented by the sanitizers (generated code; the harnesses that call
+# it are ours and stay instrumented).
+function(stereowalk_verilated_library name)
+  add_library(${name} STATIC)
+  set_target_properties(${name} PROPERTIES SYSTEM ON)
+  add_dependencies(${name} stereowalk_hw_tables)
+  target_compile_options(${name} PRIVATE -O2 $<$<BOOL:${STEREOWALK_SANITIZE}>:-fno-sanitize=all>)
+endfunction()
+
 # Verilator (Debian's package ships its CMake config in /usr/share/verilator): verilate() for
 # the testbenches in tests/rtl/.
 find_package(verilator REQUIRED HINTS $ENV{VERILATOR_ROOT} /usr/share/verilator)

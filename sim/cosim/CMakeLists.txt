@@ -17,12 +17,10 @@ set(_engine_params -GWidth=${STEREOWALK_ENGINE_WIDTH} -GHeight=${STEREOWALK_ENGI
     -GWindow=${STEREOWALK_WINDOW} -GNumUnits=${STEREOWALK_ENGINE_UNITS}
     "-GLutFile=\"${STEREOWALK_HW_TABLES_DIR}/stereo_rsqrt_lut.memh\"")
 
-# The verilated engine: compiled without the project's warnings (Verilator's runtime is not
-# -Wextra clean) and seen as a system library by its users. Randomized X and reset values (the
-# testbench seeds them) so that nothing depends on an uninitialized register.
-add_library(stereowalk_engine_rtl STATIC)
-set_target_properties(stereowalk_engine_rtl PROPERTIES SYSTEM ON)
-add_dependencies(stereowalk_engine_rtl stereowalk_hw_tables stereowalk_regs_rtl)
+# The verilated engine (see stereowalk_verilated_library). Randomized X and reset values (the
+# harness seeds them) so that nothing depends on an uninitialized register.
+stereowalk_verilated_library(stereowalk_engine_rtl)
+add_dependencies(stereowalk_engine_rtl stereowalk_regs_rtl)
 verilate(stereowalk_engine_rtl
   PREFIX Vstereo_engine
   TOP_MODULE stereo_engine

@@ -9,9 +9,7 @@ set(_rtl_verilator_args -Wall --x-assign unique --x-initial unique
 # The verilated model is a library of its own, compiled without the project's warning flags
 # (Verilator's runtime is not -Wextra clean) and included as a system library.
 function(stereowalk_rtl_test name top)
-  add_library(${name}_model STATIC)
-  set_target_properties(${name}_model PROPERTIES SYSTEM ON)
-  add_dependencies(${name}_model stereowalk_hw_tables)
+  stereowalk_verilated_library(${name}_model)
   verilate(${name}_model
     PREFIX V${top}
     TOP_MODULE ${top}
@@ -57,9 +55,7 @@ set(STEREOWALK_RTL_CORE_SOURCES
   ${STEREOWALK_RTL_DIR}/stereo_peak_search.sv
   ${STEREOWALK_RTL_DIR}/stereo_core.sv)
 function(stereowalk_rtl_core_test name width height units)
-  add_library(${name}_model STATIC)
-  set_target_properties(${name}_model PROPERTIES SYSTEM ON)
-  add_dependencies(${name}_model stereowalk_hw_tables)
+  stereowalk_verilated_library(${name}_model)
   verilate(${name}_model
     PREFIX Vtb_stereo_core
     TOP_MODULE tb_stereo_core
