@@ -25,6 +25,8 @@ struct CosimCliOptions {
   std::int64_t reset_at = -1;
   int line_blanking = 8;
   int frame_blanking = 64;
+  std::uint64_t trace_start = 0;
+  std::uint64_t trace_cycles = 10000;
   bool json = false;
 };
 
@@ -71,6 +73,8 @@ int run_cosim(const CosimCliOptions& o) {
   co.frame_blanking = o.frame_blanking;
   co.reset_at = o.reset_at;
   co.trace_path = o.trace.string();
+  co.trace_start = o.trace_start;
+  co.trace_cycles = o.trace_cycles;
   cosim::EngineCosim sim(co);
   const cosim::CosimReport report = sim.run(frames, cosim::parameter_writes(config.params));
 
@@ -135,7 +139,11 @@ int run_cosim(const CosimCliOptions& o) {
                 report.frames.size(), report.frames_expected,
                 static_cast<long long>(report.mismatches()),
                 static_cast<unsigned long long>(report.cycles), report.seconds, speed, fps);
-    if (!o.trace.empty()) std::printf("cosim: waveform in %s\n", o.trace.string().c_str());
+    if (!o.trace.empty())
+      std::printf("cosim: waveform of cycles %llu..%llu in %s\n",
+                  static_cast<unsigned long long>(o.trace_start),
+                  static_cast<unsigned long long>(o.trace_start + o.trace_cycles - 1),
+                  o.trace.string().c_str());
   }
   return ok ? 0 : 1;
 }
@@ -167,7 +175,12 @@ void add_cosim_command(CLI::App& app) {
                   "Camera clocks without a pixel between frames (default 64)")
       ->check(CLI::Range(0, 10000000));
   cmd->add_option("--config", opts->config, "JSON file of stereo parameters, written over the bus");
-  cmd->add_option("--trace", opts->trace, "Write an FST waveform (GTKWave opens it)");
+  cmd->add_option("--trace", opts->trace,
+                  "Write an FST waveform (GTKWave opens it); no RAM contents, ~10 kB per cycle");
+  cmd->add_option("--trace-start", opts->trace_start, "First cycle in the waveform (default 0)");
+  cmd->add_option("--trace-cycles", opts->trace_cycles,
+                  "Cycles in the waveform (default 10000)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   cmd->add_flag("--json", opts->json, "Print one JSON line");
   cmd->callback([opts] {
     if (!opts->seed && opts->left.empty()) throw CLI::RequiredError("--seed or LEFT RIGHT");

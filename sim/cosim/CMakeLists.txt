@@ -19,6 +19,12 @@ set(_engine_params -GWidth=${STEREOWALK_ENGINE_WIDTH} -GHeight=${STEREOWALK_ENGI
 
 # The verilated engine (see stereowalk_verilated_library). Randomized X and reset values (the
 # harness seeds them) so that nothing depends on an uninitialized register.
+# STEREOWALK_VERILATOR_THREADS > 1 builds a multi-threaded model (Verilator --threads).
+set(STEREOWALK_VERILATOR_THREADS 1 CACHE STRING "Threads of the verilated engine model")
+set(_engine_threads)
+if(STEREOWALK_VERILATOR_THREADS GREATER 1)
+  set(_engine_threads THREADS ${STEREOWALK_VERILATOR_THREADS})
+endif()
 stereowalk_verilated_library(stereowalk_engine_rtl)
 add_dependencies(stereowalk_engine_rtl stereowalk_regs_rtl)
 verilate(stereowalk_engine_rtl
@@ -27,7 +33,11 @@ verilate(stereowalk_engine_rtl
   SOURCES ${STEREOWALK_RTL_DIR}/lint.vlt ${STEREOWALK_ENGINE_SOURCES}
   INCLUDE_DIRS ${STEREOWALK_HW_TABLES_DIR}
   TRACE_FST
-  VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -O3 ${_engine_params})
+  ${_engine_threads}
+  # The waveform leaves out RAM contents (arrays over 64 words); the rest is ~10 kB a cycle,
+  # so the harness dumps a window of cycles.
+  VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -O3 --trace-max-array 64
+                 ${_engine_params})
 
 add_library(stereowalk_cosim STATIC src/engine_cosim.cpp)
 target_include_directories(stereowalk_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

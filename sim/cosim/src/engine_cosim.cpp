@@ -189,12 +189,14 @@ class EngineCosim::Impl {
       reset_until_ = cycle_ + static_cast<std::uint64_t>(std::max(1, options_.reset_cycles));
       in_reset_ = true;
     }
+    const bool dump = trace_ && cycle_ >= options_.trace_start &&
+                      cycle_ - options_.trace_start < options_.trace_cycles;
     top_->eval();
-    if (trace_) trace_->dump(context_->time());
+    if (dump) trace_->dump(context_->time());
     context_->timeInc(1);
     top_->clk_i = 1;
     top_->eval();
-    if (trace_) trace_->dump(context_->time());
+    if (dump) trace_->dump(context_->time());
     context_->timeInc(1);
     if (top_->video_valid_o) {
       const std::uint32_t w = top_->video_data_o;

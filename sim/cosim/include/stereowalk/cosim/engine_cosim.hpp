@@ -33,6 +33,8 @@ struct CosimOptions {
   std::int64_t reset_at = -1;   // cycle at which rst_ni is pulsed low (asynchronously), or -1
   int reset_cycles = 4;         // how long it stays low
   std::string trace_path;       // FST waveform file, or empty
+  std::uint64_t trace_start = 0;      // first cycle in the waveform
+  std::uint64_t trace_cycles = 10000; // cycles in the waveform (about 10 kB each)
   int bus_strobe_cycles = 8;    // /RD, /WR low time of the microcontroller
 };
 
