@@ -12,6 +12,9 @@ option(STEREOWALK_NATIVE "Compile for the build machine's CPU (-march=native); r
 option(STEREOWALK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STEREOWALK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEREOWALK_BUILD_BENCH "Build the Google Benchmark targets" ON)
+# The Verilated RTL: its tests, the co-simulation, `stereowalk cosim` and `match --engine rtl`.
+# The asan preset turns it off (generated code, slow to build twice; the release run covers it).
+option(STEREOWALK_RTL "Build the Verilated RTL, its tests and the co-simulation" ON)
 # The matching window is fixed at synthesis in the RTL; the model follows the same setting.
 set(STEREOWALK_WINDOW 7 CACHE STRING "Matching window side (odd, 5..11), fixed at synthesis")
 set_property(CACHE STEREOWALK_WINDOW PROPERTY STRINGS 5 7 9 11)

@@ -52,12 +52,15 @@ function(stereowalk_verilated_library name)
   add_library(${name} STATIC)
   set_target_properties(${name} PROPERTIES SYSTEM ON)
   add_dependencies(${name} stereowalk_hw_tables)
-  target_compile_options(${name} PRIVATE -O2 $<$<BOOL:${STEREOWALK_SANITIZE}>:-fno-sanitize=all>)
+  target_compile_options(${name} PRIVATE -O2 -g0
+    $<$<BOOL:${STEREOWALK_SANITIZE}>:-fno-sanitize=all>)
 endfunction()
 
 # Verilator (Debian's package ships its CMake config in /usr/share/verilator): verilate() for
 # the testbenches in tests/rtl/.
-find_package(verilator REQUIRED HINTS $ENV{VERILATOR_ROOT} /usr/share/verilator)
+if(STEREOWALK_RTL)
+  find_package(verilator REQUIRED HINTS $ENV{VERILATOR_ROOT} /usr/share/verilator)
+endif()
 
 # Every module of the engine (rtl/stereo_engine.sv and below), in dependency order, with the
 # generated register block: for the co-simulation (sim/cosim) and the RTL tests.

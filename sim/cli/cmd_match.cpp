@@ -12,7 +12,9 @@
 
 #include "commands.hpp"
 #include "engine_config.hpp"
+#ifdef STEREOWALK_HAS_RTL
 #include "stereowalk/cosim/engine_cosim.hpp"
+#endif
 #include "stereowalk/eval/metrics.hpp"
 #include "stereowalk/eval/opencv_baselines.hpp"
 #include "stereowalk/hls/stereo_model.hpp"
@@ -37,6 +39,12 @@ struct MatchOptions {
 // from its video stream. Its own check against the model must pass.
 hls::DisparityFrame run_rtl(const Plane<std::uint8_t>& left, const Plane<std::uint8_t>& right,
                             const EngineConfig& config) {
+#ifndef STEREOWALK_HAS_RTL
+  (void)left;
+  (void)right;
+  (void)config;
+  throw InputError("--engine rtl: this build has no RTL (configured with -DSTEREOWALK_RTL=OFF)");
+#else
   const cosim::EngineGeometry g = cosim::engine_geometry();
   if (left.width() != g.width || left.height() != g.height)
     throw InputError("--engine rtl: the engine RTL is built for " + std::to_string(g.width) + "x" +
@@ -55,6 +63,7 @@ hls::DisparityFrame run_rtl(const Plane<std::uint8_t>& left, const Plane<std::ui
                              std::to_string(report.mismatches()) + " pixels; run stereowalk "
                              "cosim on these images for details)");
   return report.frames.front().frame.disparity;
+#endif
 }
 
 template <typename F>

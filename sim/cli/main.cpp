@@ -11,7 +11,9 @@ int main(int argc, char** argv) {
   stereowalk::cli::add_render_command(app);
   stereowalk::cli::add_match_command(app);
   stereowalk::cli::add_evaluate_command(app);
+#ifdef STEREOWALK_HAS_RTL
   stereowalk::cli::add_cosim_command(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

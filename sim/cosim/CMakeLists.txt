@@ -9,6 +9,9 @@ target_include_directories(stereowalk_cosim_bus INTERFACE ${CMAKE_CURRENT_SOURCE
 # ---- end of stereowalk_cosim_bus -----------------------------------------------------------------
 
 # ---- stereowalk_cosim: the Verilated engine, driven and checked against the model -------------
+if(NOT STEREOWALK_RTL)
+  return()
+endif()
 # The engine's synthesis parameters (the defaults are the paper's: 352x288, 64 units).
 set(STEREOWALK_ENGINE_WIDTH 352 CACHE STRING "Engine image width (RTL parameter Width)")
 set(STEREOWALK_ENGINE_HEIGHT 288 CACHE STRING "Engine image height (RTL parameter Height)")
@@ -21,9 +24,13 @@ set(_engine_params -GWidth=${STEREOWALK_ENGINE_WIDTH} -GHeight=${STEREOWALK_ENGI
 # harness seeds them) so that nothing depends on an uninitialized register.
 # STEREOWALK_VERILATOR_THREADS > 1 builds a multi-threaded model (Verilator --threads).
 set(STEREOWALK_VERILATOR_THREADS 1 CACHE STRING "Threads of the verilated engine model")
+# Verilator 5.006 finds too little independent work in this design for two threads and says
+# so (UNOPTTHREADS); the model is still built, for measuring.
 set(_engine_threads)
+set(_engine_thread_args)
 if(STEREOWALK_VERILATOR_THREADS GREATER 1)
   set(_engine_threads THREADS ${STEREOWALK_VERILATOR_THREADS})
+  set(_engine_thread_args -Wno-UNOPTTHREADS)
 endif()
 stereowalk_verilated_library(stereowalk_engine_rtl)
 add_dependencies(stereowalk_engine_rtl stereowalk_regs_rtl)
@@ -37,7 +44,7 @@ verilate(stereowalk_engine_rtl
   # The waveform leaves out RAM contents (arrays over 64 words); the rest is ~10 kB a cycle,
   # so the harness dumps a window of cycles.
   VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -O3 --trace-max-array 64
-                 ${_engine_params})
+                 ${_engine_thread_args} ${_engine_params})
 
 add_library(stereowalk_cosim STATIC src/engine_cosim.cpp)
 target_include_directories(stereowalk_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -12,27 +12,17 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../common/run_command.hpp"
 #include "stereowalk/io/image_io.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CmdResult {
-  int status = -1;
-  std::string out;  // stdout and stderr
-};
+using stereowalk::test::CmdResult;
 
 CmdResult run(const std::string& args) {
-  const std::string cmd = std::string(STEREOWALK_BIN) + " " + args + " 2>&1";
-  CmdResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.out += buf.data();
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return stereowalk::test::run_command(std::string(STEREOWALK_BIN) + " " + args);
 }
 
 class CliTest : public ::testing::Test {

@@ -5,3 +5,11 @@ target_link_libraries(test_engine_cosim PRIVATE stereowalk_cosim stereowalk_scen
 target_compile_definitions(test_engine_cosim PRIVATE STEREOWALK_TEST_DATA="${STEREOWALK_TEST_DATA}")
 gtest_discover_tests(test_engine_cosim TEST_PREFIX "cosim." DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 900)
+
+add_executable(test_cosim_cli test_cosim_cli.cpp)
+target_link_libraries(test_cosim_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
+  stereowalk_test_warnings)
+target_compile_definitions(test_cosim_cli PRIVATE STEREOWALK_BIN="$<TARGET_FILE:stereowalk>"
+  STEREOWALK_TEST_DATA="${STEREOWALK_TEST_DATA}")
+add_dependencies(test_cosim_cli stereowalk)
+gtest_discover_tests(test_cosim_cli TEST_PREFIX "cosim." DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Synthesizes the camera input + datapath (tests/rtl/tb_stereo_core.sv) with Yosys at a small
+# size, verilates the gate-level netlist and runs tests/rtl/test_core.cpp against it: checks
+# that Yosys reads the RTL as Verilator does (bit-exact with the model after synthesis too).
+# Slow (minutes), so not part of ctest.
+# Usage: scripts/check_netlist.sh [GENERATED_DIR] [WIDTH HEIGHT UNITS]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+gen=${1:-$root/build/release/rtl/generated}
+width=${2:-32}
+height=${3:-14}
+units=${4:-8}
+window=$(sed -n 's/^STEREOWALK_WINDOW:STRING=//p' "$gen/../../CMakeCache.txt" 2>/dev/null || echo 7)
+for f in stereo_fixed_point.vh stereo_rsqrt_lut.memh; do
+  [ -f "$gen/$f" ] || { echo "check_netlist: $gen/$f is missing (build first)" >&2; exit 2; }
+done
+gen=$(cd "$gen" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+core=(stereo_rsqrt_rom stereo_rsqrt stereo_normalize_score stereo_pixel_finish stereo_input_sync
+      stereo_line_delay stereo_window_sums stereo_match_unit stereo_peak_search stereo_core)
+sources=()
+for m in "${core[@]}"; do sources+=("$root/rtl/$m.sv"); done
+sources+=("$root/tests/rtl/tb_stereo_core.sv")
+
+echo "check_netlist: yosys synth of tb_stereo_core (${width}x${height}, window $window, $units units)"
+(cd "$gen" && yosys -q -p "read_verilog -sv -I$gen ${sources[*]}; \
+  chparam -set Width $width -set Height $height -set Window $window -set NumUnits $units tb_stereo_core; \
+  synth -flatten -top tb_stereo_core; write_verilog -noattr $work/netlist.v") 2>&1 \
+  | grep -Ev 'Replacing memory .*_(q|view) with list of registers' || true
+
+echo "check_netlist: verilating the netlist with tests/rtl/test_core.cpp"
+inc=$(ls -d /usr/include/gtest >/dev/null 2>&1 && echo /usr/include)
+verilator --cc --exe --build -j 2 -Wno-fatal -Wno-lint -Wno-style --x-assign unique --x-initial unique \
+  --top-module tb_stereo_core -Mdir "$work/obj" -o test_core_netlist \
+  -CFLAGS "-std=c++20 -O1 -I$root/hls_cpp/include -I$root/tests/rtl -I$inc \
+    -I$gen/../../regmap/generated -DSTEREOWALK_TB_WIDTH=$width -DSTEREOWALK_TB_HEIGHT=$height \
+    -DSTEREOWALK_TB_WINDOW=$window -DSTEREOWALK_TB_UNITS=$units" \
+  -LDFLAGS "-lgtest -lgtest_main -lpthread" \
+  "$work/netlist.v" "$root/tests/rtl/test_core.cpp" "$root/hls_cpp/src/stereo_model.cpp" >"$work/build.log" 2>&1 \
+  || { tail -30 "$work/build.log" >&2; exit 1; }
+"$work/obj/test_core_netlist"
