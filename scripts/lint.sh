@@ -46,7 +46,7 @@ script="read_verilog -sv -I$gen ${sources[*]}; design -save read"
 for top in "${synth_tops[@]}"; do
   script+="; design -load read"
   if [ "$top" = stereo_engine ]; then
-    script+="; chparam -set Width 40 -set Height 16 -set NumUnits 8 -set FifoDepth 64 stereo_engine"
+    script+="; chparam -set Width 24 -set Height 12 -set NumUnits 2 -set FifoDepth 16 stereo_engine"
   fi
   script+="; synth -top $top"
 done
