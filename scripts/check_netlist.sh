@@ -6,15 +6,13 @@
 # Usage: scripts/check_netlist.sh [GENERATED_DIR] [WIDTH HEIGHT UNITS]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-gen=${1:-$root/build/release/rtl/generated}
 width=${2:-32}
 height=${3:-14}
 units=${4:-8}
+# shellcheck source=scripts/rtl_generated.sh
+. "$root/scripts/rtl_generated.sh"
+gen=$(rtl_generated_dir "$root" check_netlist "${1:-}")
 window=$(sed -n 's/^STEREOWALK_WINDOW:STRING=//p' "$gen/../../CMakeCache.txt" 2>/dev/null || echo 7)
-for f in stereo_fixed_point.vh stereo_rsqrt_lut.memh; do
-  [ -f "$gen/$f" ] || { echo "check_netlist: $gen/$f is missing (build first)" >&2; exit 2; }
-done
-gen=$(cd "$gen" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 core=(stereo_rsqrt_rom stereo_rsqrt stereo_normalize_score stereo_pixel_finish stereo_input_sync

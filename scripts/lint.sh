@@ -9,23 +9,9 @@
 #   and generated if missing).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-gen=${1:-}
-if [ -z "$gen" ]; then
-  gen=$root/build/release/rtl/generated
-  if [ ! -f "$gen/stereo_fixed_point.vh" ] || [ ! -f "$gen/stereo_rsqrt_lut.memh" ] ||
-     [ ! -f "$gen/stereo_regs.vh" ] || [ ! -f "$gen/stereo_regs.sv" ]; then
-    cd "$root"
-    [ -f build/release/build.ninja ] || cmake --preset release >/dev/null
-    cmake --build --preset release --target stereowalk_hw_tables stereowalk_regs_rtl >/dev/null
-  fi
-fi
-for f in stereo_fixed_point.vh stereo_rsqrt_lut.memh stereo_regs.vh stereo_regs.sv; do
-  if [ ! -f "$gen/$f" ]; then
-    echo "lint: $gen/$f is missing" >&2
-    exit 2
-  fi
-done
-gen=$(cd "$gen" && pwd)
+# shellcheck source=scripts/rtl_generated.sh
+. "$root/scripts/rtl_generated.sh"
+gen=$(rtl_generated_dir "$root" lint "${1:-}")
 
 status=0
 sources=("$root"/rtl/*.sv "$gen/stereo_regs.sv")

@@ -25,23 +25,9 @@ if [ "${1:-}" = --quick ]; then
   quick=1
   shift
 fi
-gen=${1:-}
-if [ -z "$gen" ]; then
-  gen=$root/build/release/rtl/generated
-  if [ ! -f "$gen/stereo_fixed_point.vh" ] || [ ! -f "$gen/stereo_rsqrt_lut.memh" ] ||
-     [ ! -f "$gen/stereo_regs.vh" ] || [ ! -f "$gen/stereo_regs.sv" ]; then
-    cd "$root"
-    [ -f build/release/build.ninja ] || cmake --preset release >/dev/null
-    cmake --build --preset release --target stereowalk_hw_tables stereowalk_regs_rtl >/dev/null
-  fi
-fi
-for f in stereo_fixed_point.vh stereo_rsqrt_lut.memh stereo_regs.vh stereo_regs.sv; do
-  if [ ! -f "$gen/$f" ]; then
-    echo "synth: $gen/$f is missing" >&2
-    exit 2
-  fi
-done
-gen=$(cd "$gen" && pwd)
+# shellcheck source=scripts/rtl_generated.sh
+. "$root/scripts/rtl_generated.sh"
+gen=$(rtl_generated_dir "$root" synth "${1:-}")
 command -v yosys >/dev/null || { echo "synth: yosys not found" >&2; exit 2; }
 command -v python3 >/dev/null || { echo "synth: python3 not found" >&2; exit 2; }
 
