@@ -40,8 +40,25 @@ add_custom_command(
   COMMENT "Generating the register map from stereo_regs.toml"
   VERBATIM)
 
-# ALL: the headers (and registers.md, which the docs test compares) exist after any full build.
-add_custom_target(stereowalk_regmap_gen ALL DEPENDS ${_regmap_outputs})
+# The camera sensor's map (regmap/camera_regs.toml): C for the firmware, C++ for the host and the
+# sensor model (namespace stereowalk::regmap::camera), Markdown for docs/camera-registers.md.
+set(_camera_map ${CMAKE_CURRENT_SOURCE_DIR}/camera_regs.toml)
+set(_camera_outputs
+  ${_regmap_dir}/camera_regs.h
+  ${_regmap_dir}/camera_regs.hpp
+  ${_regmap_dir}/camera-registers.md)
+add_custom_command(
+  OUTPUT ${_camera_outputs}
+  COMMAND ${Python3_EXECUTABLE} ${_regmap_gen} ${_camera_map}
+          --c ${_regmap_dir}/camera_regs.h
+          --cpp ${_regmap_dir}/camera_regs.hpp --cpp-namespace stereowalk::regmap::camera
+          --markdown ${_regmap_dir}/camera-registers.md
+  DEPENDS ${_camera_map} ${_regmap_gen}
+  COMMENT "Generating the camera sensor register map from camera_regs.toml"
+  VERBATIM)
+
+# ALL: the headers (and the Markdown tables, which the docs test compares) exist after any build.
+add_custom_target(stereowalk_regmap_gen ALL DEPENDS ${_regmap_outputs} ${_camera_outputs})
 
 add_library(stereowalk_regmap INTERFACE)
 add_library(stereowalk::regmap ALIAS stereowalk_regmap)
@@ -56,6 +73,10 @@ set(STEREOWALK_REGMAP_VERILOG_HEADER ${_regmap_dir}/stereo_regs.vh
     CACHE INTERNAL "The generated stereo_regs.vh")
 set(STEREOWALK_REGMAP_MARKDOWN ${_regmap_dir}/registers.md
     CACHE INTERNAL "The generated registers.md (docs/registers.md must equal it)")
+set(STEREOWALK_CAMERA_REGMAP_MARKDOWN ${_regmap_dir}/camera-registers.md
+    CACHE INTERNAL "The generated camera-registers.md (docs/camera-registers.md must equal it)")
+set(STEREOWALK_REGMAP_C_DIR ${_regmap_dir}
+    CACHE INTERNAL "Directory of the generated C headers stereo_regs.h and camera_regs.h (SDCC -I)")
 
 # ---- The register block RTL (stereo_regs.sv) ----------------------------------------------------
 # Into the RTL's generated directory, next to stereo_fixed_point.vh. rtl/ is configured after

@@ -506,6 +506,33 @@ def address_condition(addresses: list[int], arg: str) -> str:
     return "(" + " || ".join(terms) + ")"
 
 
+def write_check(block: Block, addr: str, v: str) -> str:
+    """A C expression: writing `v` to register `addr` is legal (see gen_c)."""
+    a, x = f"(unsigned)({addr})", f"(unsigned)({v})"
+    terms = []
+    for r in block.registers:
+        writable = [f for f in r.fields if f.writable]
+        if not writable:
+            continue
+        mask = 0
+        for f in writable:
+            mask |= f.mask
+        conds = [f"{a} == 0x{r.address:02X}u"]
+        if mask != 0xFF:
+            conds.append(f"({x} & 0x{(~mask) & 0xFF:02X}u) == 0u")
+        for f in writable:
+            field_value = f"(({x} >> {f.lsb}u) & 0x{(1 << f.width) - 1:02X}u)" if f.lsb or f.width < 8 \
+                else x
+            if f.min > 0:
+                conds.append(f"{field_value} >= {f.min}u")
+            if f.max < (1 << f.width) - 1:
+                conds.append(f"{field_value} <= {f.max}u")
+        terms.append("(" + " && ".join(conds) + ")")
+    if not terms:
+        return f"((void)({addr}), (void)({v}), 0)"
+    return "(" + " || \\\n    ".join(terms) + ")"
+
+
 # ------------------------------------------------------------------------------------------------
 # Verilog
 
@@ -847,6 +874,12 @@ def gen_c(block: Block) -> str:
         "/* Non-zero when a register has a shadowed field: written values take effect at the next",
         "   frame start. */",
         f"#define {p}_REG_IS_SHADOWED(addr) {address_condition(shadowed, 'addr')}",
+        "/* Non-zero when a register exists at addr. */",
+        f"#define {p}_REG_IS_MAPPED(addr) {address_condition([r.address for r in block.registers], 'addr')}",
+        "/* Non-zero when writing v to the register at addr is legal: the register is writable, v",
+        "   sets no bit outside its writable fields, and every writable field's value is within its",
+        "   range. For the firmware's check before any write (arguments evaluated more than once). */",
+        f"#define {p}_REG_WRITE_OK(addr, v) {write_check(block, 'addr', 'v')}",
         "",
         "#ifdef __cplusplus",
         "}",
@@ -862,7 +895,7 @@ def gen_c(block: Block) -> str:
 # C++17
 
 
-def gen_cpp(block: Block) -> str:
+def gen_cpp(block: Block, namespace: str = "stereowalk::regmap") -> str:
     fields = block.fields  # registers by address, fields by lsb
     out = [
         f"// {banner(block)}",
@@ -875,6 +908,9 @@ def gen_cpp(block: Block) -> str:
         "#include <cstdint>",
         "#include <string_view>",
         "",
+        "// The table types are shared by every generated map (stereo engine, camera sensor).",
+        "#ifndef STEREOWALK_REGMAP_TYPES_DEFINED",
+        "#define STEREOWALK_REGMAP_TYPES_DEFINED",
         "namespace stereowalk::regmap {",
         "",
         "enum class Access { kReadWrite, kReadOnly, kWrite1Pulse };",
@@ -907,6 +943,14 @@ def gen_cpp(block: Block) -> str:
         "  std::string_view description;",
         "};",
         "",
+        "}  // namespace stereowalk::regmap",
+        "#endif  // STEREOWALK_REGMAP_TYPES_DEFINED",
+        "",
+        f"namespace {namespace} {{",
+        "",
+        *([] if namespace == "stereowalk::regmap" else
+          ["using stereowalk::regmap::Access;", "using stereowalk::regmap::FieldInfo;",
+           "using stereowalk::regmap::RegisterInfo;", ""]),
         f"inline constexpr std::uint8_t kBlockId = 0x{block.id:02X};",
         f"inline constexpr std::uint8_t kBlockVersion = {block.version};",
         "",
@@ -955,7 +999,7 @@ def gen_cpp(block: Block) -> str:
         "  return nullptr;",
         "}",
         "",
-        "}  // namespace stereowalk::regmap",
+        f"}}  // namespace {namespace}",
         "",
     ]
     return "\n".join(out)
@@ -1058,6 +1102,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--c", metavar="OUT.h", help="C99 header (8051 firmware)")
     parser.add_argument("--cpp", metavar="OUT.hpp", help="C++17 header")
     parser.add_argument("--markdown", metavar="OUT.md", help="Markdown register table")
+    parser.add_argument("--cpp-namespace", metavar="NS", default="stereowalk::regmap",
+                        help="namespace of the C++ tables (default stereowalk::regmap)")
     args = parser.parse_args(argv)
 
     try:
@@ -1068,7 +1114,7 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
     outputs = [(args.verilog, gen_verilog), (args.rtl, gen_rtl), (args.c, gen_c),
-               (args.cpp, gen_cpp), (args.markdown, gen_markdown)]
+               (args.cpp, lambda b: gen_cpp(b, args.cpp_namespace)), (args.markdown, gen_markdown)]
     texts = [(path, gen(block)) for path, gen in outputs if path]  # everything, then write
     for path, text in texts:
         try:

@@ -96,6 +96,8 @@ module stereo_engine (
   logic        frame_start;
   logic        ctrl_enable;
   logic        ctrl_soft_reset;
+  logic        ctrl_param_hold;
+  logic        params_commit;  // a frame start that takes the shadowed parameters
   logic        params_pending;
   logic [5:0]  reg_disp_min;
   logic [5:0]  reg_disp_max;
@@ -121,10 +123,11 @@ module stereo_engine (
     .bus_addr_i              (bus_addr),
     .bus_wdata_i             (bus_wdata),
     .bus_rdata_o             (bus_rdata),
-    .commit_i                (frame_start),
+    .commit_i                (params_commit),
     .params_pending_o        (params_pending),
     .ctrl_enable_o           (ctrl_enable),
     .ctrl_soft_reset_o       (ctrl_soft_reset),
+    .ctrl_param_hold_o       (ctrl_param_hold),
     .status_in_frame_i       (in_frame),
     .status_params_pending_i (params_pending),
     .status_overflow_i       (overflow_q),
@@ -217,6 +220,7 @@ module stereo_engine (
   logic [7:0] act_reliability_min_q;
   logic [1:0] act_output_mode_q;
   logic       params_ok;
+  logic       params_take;  // the frame start takes the shadowed set: not held, and consistent
   logic [5:0] frame_disp_min;
   logic [5:0] frame_disp_max;
   logic [7:0] frame_texture_min;
@@ -235,13 +239,17 @@ module stereo_engine (
                      && in_range(8'(reg_output_mode), 8'(STEREO_OUTPUT_MODE_MIN),
                                  8'(STEREO_OUTPUT_MODE_MAX))
                      && {1'b0, reg_disp_max} >= {1'b0, reg_disp_min} + 7'd2;
-  assign frame_disp_min        = params_ok ? reg_disp_min : act_disp_min_q;
-  assign frame_disp_max        = params_ok ? reg_disp_max : act_disp_max_q;
-  assign frame_texture_min     = params_ok ? reg_texture_min : act_texture_min_q;
-  assign frame_score_min       = params_ok ? reg_score_min : act_score_min_q;
-  assign frame_ambiguity_min   = params_ok ? reg_ambiguity_min : act_ambiguity_min_q;
-  assign frame_reliability_min = params_ok ? reg_reliability_min : act_reliability_min_q;
-  assign frame_output_mode     = params_ok ? reg_output_mode : act_output_mode_q;
+  // CTRL.PARAM_HOLD: the firmware writes a set over several bus cycles; no frame start in between
+  // may take half of it.
+  assign params_commit = frame_start && !ctrl_param_hold;
+  assign params_take   = params_ok && !ctrl_param_hold;
+  assign frame_disp_min        = params_take ? reg_disp_min : act_disp_min_q;
+  assign frame_disp_max        = params_take ? reg_disp_max : act_disp_max_q;
+  assign frame_texture_min     = params_take ? reg_texture_min : act_texture_min_q;
+  assign frame_score_min       = params_take ? reg_score_min : act_score_min_q;
+  assign frame_ambiguity_min   = params_take ? reg_ambiguity_min : act_ambiguity_min_q;
+  assign frame_reliability_min = params_take ? reg_reliability_min : act_reliability_min_q;
+  assign frame_output_mode     = params_take ? reg_output_mode : act_output_mode_q;
 
   always_ff @(posedge clk_i or negedge rst_n) begin
     if (!rst_n) begin
@@ -283,7 +291,7 @@ module stereo_engine (
       end else begin
         if (formatter_overflow) overflow_q <= 1'b1;
         if (sync_lost) sync_lost_q <= 1'b1;
-        if (frame_start && !params_ok) params_rejected_q <= 1'b1;
+        if (params_commit && !params_ok) params_rejected_q <= 1'b1;
       end
       if (frame_done) frames_done_q <= frames_done_q + 16'd1;
       if (frame_start) frames_started_q <= frames_started_q + 16'd1;

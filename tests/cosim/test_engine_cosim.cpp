@@ -177,6 +177,36 @@ TEST(EngineCosim, ParameterChangeInMidFrameTakesEffectAtTheNextFrame) {
   EXPECT_NE(report.frames[0].frame.disparity.flags, report.frames[1].frame.disparity.flags);
 }
 
+// CTRL.PARAM_HOLD: a set written over several frames under the hold is taken whole at the
+// first frame start after it is released, and no frame in between sees any of it (not even
+// an inconsistent half: DISP_MIN above the old DISP_MAX - 2 would be refused otherwise).
+TEST(EngineCosim, ParameterHoldTakesTheSetWhole) {
+  const std::uint64_t seed = test_seed(47);
+  cosim::CosimOptions o;
+  o.seed = seed;
+  cosim::EngineCosim sim(o);
+  const auto frame = rendered(seed);
+  const std::uint8_t enable = static_cast<std::uint8_t>(rm::kCtrlEnable.mask());
+  const std::uint8_t hold = static_cast<std::uint8_t>(enable | rm::kCtrlParamHold.mask());
+  hls::EngineParams p = hls::EngineParams::defaults();
+  p.disp_min = 20;
+  p.disp_max = 60;
+  p.texture_min = 9;
+  std::vector<cosim::ScheduledWrite> writes = {{0, 5, rm::kCtrlEnable.address, hold},
+                                               {0, 6, rm::kDispMax.address, 21},
+                                               {1, 7, rm::kDispMin.address, 20},
+                                               {1, 8, rm::kTextureMin.address, 9},
+                                               {2, 9, rm::kDispMax.address, 60},
+                                               {2, 100, rm::kCtrlEnable.address, enable}};
+  const auto report = sim.run({frame, frame, frame, frame}, writes);
+  expect_clean(report, "hold");
+  ASSERT_EQ(report.frames.size(), 4u);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(report.frames[k].frame.header.params, hls::EngineParams::defaults()) << "frame " << k;
+  EXPECT_EQ(report.frames[3].frame.header.params, p);
+  EXPECT_EQ(sim.read_register(rm::kStatusInFrame.address) & rm::kStatusParamsRejected.mask(), 0);
+}
+
 // An inconsistent set (DISP_MAX < DISP_MIN + 2) is refused at the frame start: the frame keeps
 // the previous set and STATUS.PARAMS_REJECTED goes up. Then the other output modes.
 TEST(EngineCosim, RejectedParametersAndOutputModes) {

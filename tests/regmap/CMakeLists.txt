@@ -31,3 +31,9 @@ add_test(NAME regmap.docs_up_to_date
          COMMAND ${CMAKE_COMMAND} -E compare_files --ignore-eol
                  ${STEREOWALK_REGMAP_MARKDOWN} ${_regmap_repo}/docs/registers.md)
 set_tests_properties(regmap.docs_up_to_date PROPERTIES LABELS regmap)
+# The same for docs/camera-registers.md and camera_regs.toml.
+# On failure: cp ${STEREOWALK_CAMERA_REGMAP_MARKDOWN} docs/camera-registers.md
+add_test(NAME regmap.camera_docs_up_to_date
+         COMMAND ${CMAKE_COMMAND} -E compare_files --ignore-eol
+                 ${STEREOWALK_CAMERA_REGMAP_MARKDOWN} ${_regmap_repo}/docs/camera-registers.md)
+set_tests_properties(regmap.camera_docs_up_to_date PROPERTIES LABELS regmap)

@@ -44,6 +44,7 @@ CData* field_port(Top& t, const rm::FieldInfo& f) {
   const std::pair<std::string_view, CData*> ports[] = {
       {"ctrl_enable", &t.ctrl_enable_o},
       {"ctrl_soft_reset", &t.ctrl_soft_reset_o},
+      {"ctrl_param_hold", &t.ctrl_param_hold_o},
       {"status_in_frame", &t.status_in_frame_i},
       {"status_params_pending", &t.status_params_pending_i},
       {"status_overflow", &t.status_overflow_i},

@@ -50,7 +50,8 @@ std::vector<ScheduledWrite> parameter_writes(const hls::EngineParams& p, int mod
 namespace {
 
 // The software view of the registers, and what a frame start makes of the shadowed ones (the
-// RTL's rule: every field in its range and DISP_MAX >= DISP_MIN + 2, else the previous set).
+// RTL's rule: nothing while CTRL.PARAM_HOLD is set; else every field in its range and
+// DISP_MAX >= DISP_MIN + 2, or the previous set).
 class ParamMirror {
  public:
   ParamMirror() {
@@ -65,6 +66,7 @@ class ParamMirror {
   }
   bool enabled() const { return field(rm::kCtrlEnable) != 0; }
   void commit() {
+    if (field(rm::kCtrlParamHold) != 0) return;  // CTRL.PARAM_HOLD: the set is being written
     bool ok = true;
     for (const rm::FieldInfo* f : {&rm::kDispMin, &rm::kDispMax, &rm::kTextureMin, &rm::kScoreMin,
                                    &rm::kAmbiguityMin, &rm::kReliabilityMin, &rm::kOutputMode}) {
@@ -158,11 +160,36 @@ class EngineCosim::Impl {
 
   CosimReport run(const std::vector<FramePair>& frames, const std::vector<ScheduledWrite>& writes);
 
+  void start(int frames, FrameSource source, const std::vector<ScheduledWrite>& writes);
+  void step();
+  bool camera_done() const { return !feed_.active; }
+  int frames_started() const { return feed_.k + (feed_.i > 0 ? 1 : 0); }
+  CosimReport finish();
+  void queue_bus_write(std::uint8_t address, std::uint8_t value) {
+    bus_.queue_write(address, value);
+    mirror_.write(address, value);
+  }
+  void queue_bus_read(std::uint8_t address) { bus_.queue_read(address); }
+  bool bus_idle() const { return bus_.idle(); }
+  std::uint8_t take_read() {
+    if (next_read_ >= bus_.completed_reads().size())
+      throw std::logic_error("EngineCosim::take_read: no completed read");
+    const std::uint8_t v = bus_.completed_reads()[next_read_++];
+    if (next_read_ == bus_.completed_reads().size()) {
+      bus_.clear_reads();
+      next_read_ = 0;
+    }
+    return v;
+  }
+  std::uint64_t cycle_count() const { return cycle_; }
+
   std::uint8_t read_register(std::uint8_t address) {
+    while (!bus_.idle()) idle_cycle();
+    const std::size_t before = bus_.completed_reads().size();
     bus_.queue_read(address);
     while (!bus_.idle()) idle_cycle();
     const std::uint8_t v = bus_.completed_reads().back();
-    bus_.clear_reads();
+    if (before == 0) bus_.clear_reads();
     return v;
   }
 
@@ -232,8 +259,25 @@ class EngineCosim::Impl {
     }
   }
 
-  void send_pixel(const FramePair& f, int k, int i, int width);
+  void feed_step();
   FrameReport report_frame(const DecodedFrame& d, const std::vector<FramePair>& frames);
+
+  // The camera: where it is in its frames, as a state machine one cycle per step.
+  struct Feed {
+    bool active = false;
+    int frames = 0;
+    int k = 0;             // frame being sent
+    int i = 0;             // its next pixel (raster index)
+    bool prepared = false; // writes, blanking and stall of pixel i are done
+    int blank_left = 0;
+    bool holding = false;  // pixel i is on the inputs, waiting for cam_ready_o
+  };
+  Feed feed_;
+  FrameSource source_;
+  std::vector<FramePair> frames_;  // as the source supplied them
+  std::size_t next_read_ = 0;
+  std::chrono::steady_clock::time_point t0_;
+  std::uint64_t cycle0_ = 0;
 
   CosimOptions options_;
   std::mt19937_64 rng_;
@@ -255,31 +299,66 @@ class EngineCosim::Impl {
   std::vector<std::tuple<int, hls::EngineParams, hls::DisparityFrame>> model_cache_;
 };
 
-void EngineCosim::Impl::send_pixel(const FramePair& f, int k, int i, int width) {
-  const int x = i % width, y = i / width;
-  std::bernoulli_distribution stall(options_.stall_prob);
-  while (options_.stall_prob > 0 && stall(rng_)) idle_cycle();
-  if (i == 0) {
-    while (!bus_.idle()) idle_cycle();  // a frame never starts during a register write
+// One cycle of the camera: the writes due at its pixel, blanking before a line (and between
+// frames), random stalls, a frame start only with the bus idle, then the pixel on the inputs
+// until the engine takes it (cam_ready_o before the rising edge).
+void EngineCosim::Impl::feed_step() {
+  Feed& f = feed_;
+  if (!f.active) {
+    idle_cycle();
+    return;
   }
-  top_->cam_valid_i = 1;
-  top_->cam_frame_start_i = i == 0;
-  top_->cam_line_start_i = x == 0;
-  top_->cam_left_i = f.left.at(x, y);
-  top_->cam_right_i = f.right.at(x, y);
-  // The pixel stays until the engine takes it (cam_ready_o before the rising edge).
-  for (;;) {
-    top_->eval();
-    const bool ready = top_->cam_ready_o != 0;
-    const bool counts = ready && !in_reset_ && cycle_ >= epoch_start_;
-    const std::uint64_t c = cycle_;
-    cycle();
-    if (i == 0 && counts) {
-      mirror_.commit();
-      if (mirror_.enabled())
-        started_[epoch_].push_back({k, c, mirror_.active(), mirror_.active_mode()});
+  const EngineGeometry g = engine_geometry();
+  if (!f.holding) {
+    if (!f.prepared) {
+      start_due_writes(f.k, f.i);
+      if (f.i % g.width == 0)
+        f.blank_left = f.i == 0 ? (f.k == 0 ? 0 : options_.frame_blanking) : options_.line_blanking;
+      f.prepared = true;
     }
-    if (ready) return;
+    if (f.blank_left > 0) {
+      --f.blank_left;
+      idle_cycle();
+      return;
+    }
+    std::bernoulli_distribution stall(options_.stall_prob);
+    if (options_.stall_prob > 0 && stall(rng_)) {
+      idle_cycle();
+      return;
+    }
+    if (f.i == 0 && !bus_.idle()) {  // a frame never starts during a register write
+      idle_cycle();
+      return;
+    }
+    if (f.i == 0 && static_cast<int>(frames_.size()) == f.k) frames_.push_back(source_(f.k));
+    f.holding = true;
+  }
+  const FramePair& fr = frames_[static_cast<std::size_t>(f.k)];
+  const int x = f.i % g.width, y = f.i / g.width;
+  top_->cam_valid_i = 1;
+  top_->cam_frame_start_i = f.i == 0;
+  top_->cam_line_start_i = x == 0;
+  top_->cam_left_i = fr.left.at(x, y);
+  top_->cam_right_i = fr.right.at(x, y);
+  top_->eval();
+  const bool ready = top_->cam_ready_o != 0;
+  const bool counts = ready && !in_reset_ && cycle_ >= epoch_start_;
+  const std::uint64_t c = cycle_;
+  cycle();
+  if (f.i == 0 && counts) {
+    mirror_.commit();
+    if (mirror_.enabled())
+      started_[epoch_].push_back({f.k, c, mirror_.active(), mirror_.active_mode()});
+  }
+  if (!ready) return;
+  f.holding = false;
+  f.prepared = false;
+  if (++f.i == g.width * g.height) {
+    f.i = 0;
+    if (++f.k == f.frames) {
+      f.active = false;
+      start_due_writes(f.frames, 0);
+    }
   }
 }
 
@@ -338,18 +417,9 @@ FrameReport EngineCosim::Impl::report_frame(const DecodedFrame& d,
   return r;
 }
 
-CosimReport EngineCosim::Impl::run(const std::vector<FramePair>& frames,
-                                   const std::vector<ScheduledWrite>& writes) {
-  const EngineGeometry g = engine_geometry();
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const auto& f = frames[i];
-    if (f.left.width() != g.width || f.left.height() != g.height || f.right.width() != g.width ||
-        f.right.height() != g.height)
-      throw std::invalid_argument("frame " + std::to_string(i) + " is " +
-                                  std::to_string(f.left.width()) + "x" +
-                                  std::to_string(f.left.height()) + ", the engine takes " +
-                                  std::to_string(g.width) + "x" + std::to_string(g.height));
-  }
+void EngineCosim::Impl::start(int frames, FrameSource source,
+                              const std::vector<ScheduledWrite>& writes) {
+  if (feed_.active) throw std::logic_error("EngineCosim::start: the camera is still sending");
   writes_ = writes;
   std::stable_sort(writes_.begin(), writes_.end(), [](const auto& a, const auto& b) {
     return std::pair{a.frame, a.pixel} < std::pair{b.frame, b.pixel};
@@ -359,27 +429,24 @@ CosimReport EngineCosim::Impl::run(const std::vector<FramePair>& frames,
   started_.assign(1, {});
   epoch_ = 0;
   model_cache_.clear();
-
-  CosimReport report;
-  report.frames_sent = static_cast<int>(frames.size());
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::uint64_t cycle0 = cycle_;
-
+  frames_.clear();
+  source_ = std::move(source);
+  t0_ = std::chrono::steady_clock::now();
+  cycle0_ = cycle_;
+  feed_ = Feed{};
+  feed_.frames = frames;
+  feed_.active = frames > 0;
   start_due_writes(-1, 0);
-  while (!bus_.idle()) idle_cycle();
-  const int pixels = g.width * g.height;
-  for (int k = 0; k < static_cast<int>(frames.size()); ++k) {
-    for (int i = 0; i < pixels; ++i) {
-      start_due_writes(k, i);
-      if (i % g.width == 0) {
-        const int blank = i == 0 ? (k == 0 ? 0 : options_.frame_blanking) : options_.line_blanking;
-        for (int b = 0; b < blank; ++b) idle_cycle();
-      }
-      send_pixel(frames[k], k, i, g.width);
-    }
-  }
-  start_due_writes(static_cast<int>(frames.size()), 0);
+  if (!feed_.active) start_due_writes(0, 0);
+}
 
+void EngineCosim::Impl::step() { feed_step(); }
+
+CosimReport EngineCosim::Impl::finish() {
+  while (feed_.active) feed_step();
+  const EngineGeometry g = engine_geometry();
+  CosimReport report;
+  report.frames_sent = feed_.frames;
   // Frames that must come out: all started in the current epoch, and those of earlier epochs
   // that did (a reset cuts the rest).
   auto expected = [&] {
@@ -397,12 +464,30 @@ CosimReport EngineCosim::Impl::run(const std::vector<FramePair>& frames,
   decoder_.end_of_stream();
 
   report.frames_expected = expected();
-  report.cycles = cycle_ - cycle0;
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (const auto& d : decoded_) report.frames.push_back(report_frame(d, frames));
+  report.cycles = cycle_ - cycle0_;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  for (const auto& d : decoded_) report.frames.push_back(report_frame(d, frames_));
   report.frames_rejected = decoder_.frames_rejected();
   report.last_rejection = decoder_.last_rejection();
   return report;
+}
+
+CosimReport EngineCosim::Impl::run(const std::vector<FramePair>& frames,
+                                   const std::vector<ScheduledWrite>& writes) {
+  const EngineGeometry g = engine_geometry();
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto& f = frames[i];
+    if (f.left.width() != g.width || f.left.height() != g.height || f.right.width() != g.width ||
+        f.right.height() != g.height)
+      throw std::invalid_argument("frame " + std::to_string(i) + " is " +
+                                  std::to_string(f.left.width()) + "x" +
+                                  std::to_string(f.left.height()) + ", the engine takes " +
+                                  std::to_string(g.width) + "x" + std::to_string(g.height));
+  }
+  start(static_cast<int>(frames.size()),
+        [&frames](int k) { return frames[static_cast<std::size_t>(k)]; }, writes);
+  while (!bus_.idle()) idle_cycle();
+  return finish();
 }
 
 EngineCosim::EngineCosim(CosimOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
@@ -416,5 +501,20 @@ CosimReport EngineCosim::run(const std::vector<FramePair>& frames,
 std::uint8_t EngineCosim::read_register(std::uint8_t address) {
   return impl_->read_register(address);
 }
+
+void EngineCosim::start(int frames, FrameSource source, const std::vector<ScheduledWrite>& writes) {
+  impl_->start(frames, std::move(source), writes);
+}
+void EngineCosim::step() { impl_->step(); }
+bool EngineCosim::camera_done() const { return impl_->camera_done(); }
+int EngineCosim::frames_started() const { return impl_->frames_started(); }
+CosimReport EngineCosim::finish() { return impl_->finish(); }
+void EngineCosim::queue_bus_write(std::uint8_t address, std::uint8_t value) {
+  impl_->queue_bus_write(address, value);
+}
+void EngineCosim::queue_bus_read(std::uint8_t address) { impl_->queue_bus_read(address); }
+bool EngineCosim::bus_idle() const { return impl_->bus_idle(); }
+std::uint8_t EngineCosim::take_read() { return impl_->take_read(); }
+std::uint64_t EngineCosim::cycle() const { return impl_->cycle_count(); }
 
 }  // namespace stereowalk::cosim

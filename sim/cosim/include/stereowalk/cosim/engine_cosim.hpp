@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -85,6 +86,10 @@ struct CosimReport {
   bool ok() const;                  // every expected frame decoded, no mismatch, headers right
 };
 
+// Supplies input frame k when the camera starts sending it (so that a camera model can apply
+// the sensor settings of that moment).
+using FrameSource = std::function<FramePair(int k)>;
+
 class EngineCosim {
  public:
   explicit EngineCosim(CosimOptions options);
@@ -99,6 +104,22 @@ class EngineCosim {
 
   // Bus read of a register after run() (the engine keeps running idle meanwhile).
   std::uint8_t read_register(std::uint8_t address);
+
+  // ---- Step by step, for a bus master outside (the firmware on the simulated board) --------
+  //   sim.start(n, source);                 // the camera will send n frames
+  //   while (!sim.camera_done()) { sim.step(); ... queue_bus_*, bus_idle(), take_read() }
+  //   CosimReport r = sim.finish();         // waits for the last outputs and checks them
+  // A frame start waits while a bus cycle is queued or running (see ParamMirror).
+  void start(int frames, FrameSource source, const std::vector<ScheduledWrite>& writes = {});
+  void step();  // one clock cycle (the camera idles, with garbage on its inputs, when done)
+  bool camera_done() const;
+  int frames_started() const;  // input frames whose first pixel the engine has taken
+  CosimReport finish();
+  void queue_bus_write(std::uint8_t address, std::uint8_t value);
+  void queue_bus_read(std::uint8_t address);
+  bool bus_idle() const;
+  std::uint8_t take_read();  // the oldest completed read (throws if there is none)
+  std::uint64_t cycle() const;
 
  private:
   class Impl;
