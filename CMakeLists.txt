@@ -44,6 +44,7 @@ endif()
 add_subdirectory(regmap)
 add_subdirectory(hls_cpp)
 add_subdirectory(rtl)
+add_subdirectory(firmware)
 add_subdirectory(host)
 add_subdirectory(sim)
 

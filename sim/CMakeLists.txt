@@ -1,4 +1,6 @@
 add_subdirectory(scene)
 add_subdirectory(eval)
+add_subdirectory(board)
+add_subdirectory(camera)
 add_subdirectory(cli)
 add_subdirectory(cosim)

@@ -10,8 +10,8 @@ target_link_libraries(stereowalk PRIVATE stereowalk_engine_config stereowalk_sce
   stereowalk_regmap CLI11::CLI11 nlohmann_json::nlohmann_json opencv_calib3d opencv_core
   stereowalk_warnings)
 if(STEREOWALK_RTL)
-  # `cosim` and `match --engine rtl` run the Verilated engine.
-  target_sources(stereowalk PRIVATE cmd_cosim.cpp)
-  target_link_libraries(stereowalk PRIVATE stereowalk_cosim)
+  # `cosim`, `link` and `match --engine rtl` run the Verilated engine.
+  target_sources(stereowalk PRIVATE cmd_cosim.cpp cmd_link.cpp link_script.cpp)
+  target_link_libraries(stereowalk PRIVATE stereowalk_cosim stereowalk_board stereowalk_link)
   target_compile_definitions(stereowalk PRIVATE STEREOWALK_HAS_RTL=1)
 endif()

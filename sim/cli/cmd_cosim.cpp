@@ -6,8 +6,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "board_script_host.hpp"
 #include "commands.hpp"
 #include "engine_config.hpp"
+#include "link_script.hpp"
+#include "stereowalk/board/board.hpp"
+#include "stereowalk/link/link_client.hpp"
 #include "stereowalk/cosim/engine_cosim.hpp"
 #include "stereowalk/io/image_io.hpp"
 #include "stereowalk/scene/renderer.hpp"
@@ -19,7 +23,7 @@ namespace {
 
 struct CosimCliOptions {
   std::optional<std::uint64_t> seed;
-  std::filesystem::path left, right, config, trace;
+  std::filesystem::path left, right, config, trace, link_script;
   int frames = 1;
   double stall_prob = 0.0;
   std::int64_t reset_at = -1;
@@ -75,8 +79,33 @@ int run_cosim(const CosimCliOptions& o) {
   co.trace_path = o.trace.string();
   co.trace_start = o.trace_start;
   co.trace_cycles = o.trace_cycles;
-  cosim::EngineCosim sim(co);
-  const cosim::CosimReport report = sim.run(frames, cosim::parameter_writes(config.params));
+  cosim::CosimReport report;
+  nlohmann::json link_responses;
+  int link_refused = 0;
+  if (o.link_script.empty()) {
+    cosim::EngineCosim sim(co);
+    report = sim.run(frames, cosim::parameter_writes(config.params));
+  } else {
+    // The frames stream through the simulated board while the host's client applies the
+    // script through the firmware; the configuration goes first, as one commit.
+    const std::vector<ScriptCommand> script = load_link_script(o.link_script);
+    board::BoardOptions bo;
+    bo.engine = co;
+    board::Board board(bo);
+    link::LinkClient client(board);
+    if (!o.config.empty()) {
+      std::vector<std::pair<std::uint8_t, std::uint8_t>> set;
+      for (const auto& w : cosim::parameter_writes(config.params)) set.emplace_back(w.address, w.value);
+      client.commit(set);
+    }
+    board.start_frames(static_cast<int>(frames.size()),
+                       [&frames](int k) { return frames[static_cast<std::size_t>(k)]; });
+    BoardScriptHost host(board);
+    const ScriptResult r = run_link_script(script, client, host, !o.json);
+    link_responses = r.responses;
+    link_refused = r.refused;
+    report = board.finish_frames();
+  }
 
   const double active = static_cast<double>(g.width) * g.height;
   double cycles_sum = 0;
@@ -85,7 +114,7 @@ int run_cosim(const CosimCliOptions& o) {
   const double cycles_per_frame = report.frames.empty() ? 0.0 : cycles_sum / decoded;
   const double fps = report.seconds > 0 ? decoded / report.seconds : 0.0;
   const double speed = report.seconds > 0 ? static_cast<double>(report.cycles) / report.seconds : 0;
-  const bool ok = report.ok();
+  const bool ok = report.ok() && link_refused == 0;
 
   if (o.json) {
     nlohmann::json per_frame = nlohmann::json::array();
@@ -99,7 +128,7 @@ int run_cosim(const CosimCliOptions& o) {
                            {"mismatches", f.mismatches}, {"header_ok", f.header_ok},
                            {"cycles", f.cycles()}, {"first_mismatches", m}});
     }
-    const nlohmann::json j = {
+    nlohmann::json j = {
         {"frames", report.frames.size()},
         {"frames_sent", report.frames_sent},
         {"frames_expected", report.frames_expected},
@@ -115,6 +144,10 @@ int run_cosim(const CosimCliOptions& o) {
         {"sim_frames_per_second", fps},
         {"ok", ok},
         {"per_frame", per_frame}};
+    if (!o.link_script.empty()) {
+      j["link_responses"] = link_responses;
+      j["link_refused"] = link_refused;
+    }
     std::printf("%s\n", j.dump().c_str());
   } else {
     for (const auto& f : report.frames) {
@@ -181,6 +214,8 @@ void add_cosim_command(CLI::App& app) {
   cmd->add_option("--trace-cycles", opts->trace_cycles,
                   "Cycles in the waveform (default 10000)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+  cmd->add_option("--link-script", opts->link_script,
+                  "Apply a link script through the firmware while the frames run (see `link`)");
   cmd->add_flag("--json", opts->json, "Print one JSON line");
   cmd->callback([opts] {
     if (!opts->seed && opts->left.empty()) throw CLI::RequiredError("--seed or LEFT RIGHT");

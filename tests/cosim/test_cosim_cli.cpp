@@ -87,3 +87,79 @@ TEST_F(CosimCli, MatchOnTheRtlEqualsTheModel) {
 }
 
 }  // namespace
+
+namespace {
+
+fs::path write_file(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p;
+}
+
+// `stereowalk link`: every response printed, refused commands named, the register dump at the
+// end shows what took effect and what did not; exit 1 when something was refused.
+TEST_F(CosimCli, LinkScriptPrintsResponsesAndTheDump) {
+  const fs::path ok = write_file(dir_ / "ok.link",
+                                 "# a comment\n"
+                                 "version\n"
+                                 "write SCRATCH 0x5a\n"
+                                 "write ctrl_param_hold 0\n"
+                                 "commit DISP_MIN=4 DISP_MAX=40\n"
+                                 "camera GAIN 32\n"
+                                 "camera right AWB_RED 80\n"
+                                 "status\n");
+  auto r = run("link --script " + ok.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["refused"], 0);
+  EXPECT_EQ(j["responses"].size(), 7u);
+  EXPECT_EQ(j["registers"]["fpga"]["SCRATCH"], 0x5a);
+  EXPECT_EQ(j["registers"]["fpga"]["DISP_MAX"], 40);
+  EXPECT_EQ(j["registers"]["cameras"]["left"]["GAIN"], 32);
+  EXPECT_EQ(j["registers"]["cameras"]["left"]["AWB_RED"], 64);
+  EXPECT_EQ(j["registers"]["cameras"]["right"]["AWB_RED"], 80);
+
+  const fs::path bad = write_file(dir_ / "bad.link",
+                                  "write STATUS 1\n"
+                                  "write DISP_MAX 64\n"
+                                  "camera EXPOSURE 0\n"
+                                  "commit DISP_MIN=40 DISP_MAX=30\n"
+                                  "commit SCRATCH=1\n"
+                                  "raw 02 7e 00 00\n");
+  r = run("link --script " + bad.string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  for (const char* want : {"1: write STATUS 1 -> NACK READ_ONLY",
+                           "2: write DISP_MAX 64 -> NACK OUT_OF_RANGE",
+                           "3: camera EXPOSURE 0 -> NACK OUT_OF_RANGE",
+                           "4: commit DISP_MIN=40 DISP_MAX=30 -> NACK OUT_OF_RANGE",
+                           "5: commit SCRATCH=1 -> NACK BAD_ADDRESS", "fpga   DISP_MAX         0x3f",
+                           "camera left  EXPOSURE   0x80"})
+    EXPECT_NE(r.out.find(want), std::string::npos) << want << "\n" << r.out;
+}
+
+TEST_F(CosimCli, LinkScriptErrorsNameTheLine) {
+  const fs::path bad = write_file(dir_ / "typo.link", "version\nwrite DISP_MAXX 3\n");
+  auto r = run("link --script " + bad.string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("typo.link:2:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("DISP_MAXX"), std::string::npos) << r.out;
+  r = run("link --script " + (dir_ / "missing.link").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  r = run("link --script " + write_file(dir_ / "v.link", "write SCRATCH 256\n").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+}
+
+// `stereowalk cosim --link-script`: parameters set through the firmware while frames run; the
+// RTL still matches the model frame by frame, and the last frame has the new set.
+TEST_F(CosimCli, CosimWithALinkScript) {
+  const fs::path s = write_file(dir_ / "run.link",
+                                "wait-frames 1\n"
+                                "commit DISP_MIN=2 DISP_MAX=30 RELIABILITY_MIN=50\n");
+  const auto r = run("cosim --seed 8 --frames 2 --json --link-script " + s.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mismatches"], 0);
+  EXPECT_EQ(j["frames"], 2);
+  EXPECT_EQ(j["link_refused"], 0);
+}
+
+}  // namespace

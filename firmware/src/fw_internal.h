@@ -1,0 +1,22 @@
+/* Shared between the firmware's source files; not part of its interface. */
+#ifndef FW_INTERNAL_H
+#define FW_INTERNAL_H
+
+#include <stdint.h>
+
+#include "fw/fw.h"
+#include "fw/fw_hal.h"
+#include "stereowalk/link/link_protocol.h"
+
+extern fw_counters_t fw_counters;
+
+/* fw_link.c: executes one decoded frame (any length up to LINK_ENCODED_MAX) and answers it. */
+void fw_link_init(void);
+void fw_link_handle(FW_XDATA uint8_t *packet, uint8_t length);
+
+/* fw_camera.c: sensor register access; each returns LINK_OK or a NACK code. */
+void fw_camera_init(void);
+uint8_t fw_camera_read(uint8_t sensor, uint8_t reg, uint8_t *value);
+uint8_t fw_camera_write(uint8_t sensor, uint8_t reg, uint8_t value);
+
+#endif /* FW_INTERNAL_H */

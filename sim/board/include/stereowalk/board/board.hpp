@@ -1,0 +1,97 @@
+// The simulated stereo board: the firmware (firmware/src, built for the host) runs as the
+// microcontroller; its bus cycles drive the Verilated FPGA's microcontroller pins; its UART runs
+// at a real baud rate against the host's end of the line (this class, a link::ByteStream); its
+// SCCB transfers reach two camera sensor models, which film the rendered scene before the FPGA
+// sees it. One clock: the FPGA's (27 MHz by default, the BT.656 clock); everything else is
+// timed in its cycles.
+//
+//   Board board;                                   // one at a time (the firmware is static C)
+//   link::LinkClient link(board);                  // the host, over the simulated UART
+//   board.start_frames(4, [&](int k) { return scene_pair(k); });
+//   link.commit({{STEREO_REG_DISP_MAX, 40}});      // while frames run
+//   cosim::CosimReport r = board.finish_frames();  // every frame checked against the model
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "fw/fw.h"
+#include "stereowalk/board/uart.hpp"
+#include "stereowalk/camera/camera_sensor.hpp"
+#include "stereowalk/cosim/engine_cosim.hpp"
+#include "stereowalk/link/byte_stream.hpp"
+
+namespace stereowalk::firmware {
+class Firmware;
+}
+
+namespace stereowalk::board {
+
+struct BoardOptions {
+  double clock_hz = 27e6;
+  int baud = 115200;
+  double sccb_hz = 100e3;
+  int idle_cycles = 64;            // one pass of the firmware's main loop with nothing to do
+  cosim::CosimOptions engine;      // camera blanking and stalls, seeds, waveform
+  camera::SensorOptions left_camera;
+  camera::SensorOptions right_camera;
+};
+
+// What the host's UART saw that was not a byte.
+struct LineCounters {
+  long host_framing_errors = 0;
+};
+
+class Board final : public link::ByteStream {
+ public:
+  explicit Board(BoardOptions options = {});
+  ~Board() override;
+  Board(const Board&) = delete;
+  Board& operator=(const Board&) = delete;
+
+  // The host's end of the UART. read() lets simulated time pass (the firmware runs, frames
+  // stream) until a byte arrives or the timeout is over.
+  void write(std::span<const std::uint8_t> bytes) override;
+  std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) override;
+  std::chrono::microseconds now() const override;
+
+  // The cameras film scene(k) (the renderer's pair, before the sensors) for frames 0..n-1, as
+  // the FPGA asks for them; each frame is captured with the sensor registers of its start.
+  void start_frames(int n, std::function<cosim::FramePair(int)> scene);
+  void run_for(std::chrono::microseconds t);
+  void run_until_frames_started(int n);  // frames whose first pixel the FPGA has taken
+  cosim::CosimReport finish_frames();    // the rest of the frames, checked against the model
+  const std::vector<cosim::FramePair>& captured() const { return captured_; }
+
+  camera::CameraSensor& camera(int index);
+  std::uint64_t cycle() const;
+  fw_counters_t firmware_counters() const;
+  const LineCounters& line_counters() const { return line_; }
+
+ private:
+  class Hal;
+  void tick();
+  template <class Done>
+  void run_until(std::uint64_t cycle_limit, Done done);
+  std::uint64_t cycles(std::chrono::microseconds t) const;
+
+  BoardOptions options_;
+  cosim::EngineCosim engine_;
+  std::array<camera::CameraSensor, 2> cameras_;
+  UartTransmitter host_tx_;
+  UartReceiver mcu_rx_;
+  UartTransmitter mcu_tx_;
+  UartReceiver host_rx_;
+  std::deque<std::uint8_t> host_in_;
+  LineCounters line_;
+  std::vector<cosim::FramePair> captured_;
+  std::unique_ptr<Hal> hal_;
+  std::unique_ptr<firmware::Firmware> firmware_;
+};
+
+}  // namespace stereowalk::board

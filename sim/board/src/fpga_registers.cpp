@@ -1,0 +1,112 @@
+#include "stereowalk/board/fpga_registers.hpp"
+
+#include "stereowalk/regmap/stereo_regs.hpp"
+
+namespace stereowalk::board {
+
+namespace rm = regmap;
+
+namespace {
+// kFields holds copies of the named fields: compare where they are, not their addresses.
+bool same(const rm::FieldInfo& a, const rm::FieldInfo& b) {
+  return a.address == b.address && a.lsb == b.lsb;
+}
+}  // namespace
+
+FpgaRegisters::FpgaRegisters(int window, int num_units)
+    : window_(window), num_units_(num_units) {
+  for (const auto& f : rm::kFields)
+    if (f.access == rm::Access::kReadWrite)
+      stored_[f.address] = static_cast<std::uint8_t>(stored_[f.address] | (f.reset << f.lsb));
+  active_mode_ = static_cast<int>(rm::kOutputMode.reset);
+}
+
+unsigned FpgaRegisters::field(std::uint8_t address, unsigned lsb, unsigned width) const {
+  return (stored_[address] >> lsb) & ((1u << width) - 1u);
+}
+
+bool FpgaRegisters::enabled() const {
+  return field(rm::kCtrlEnable.address, rm::kCtrlEnable.lsb, rm::kCtrlEnable.width) != 0;
+}
+
+// The engine's value of an ro field the hardware drives.
+unsigned FpgaRegisters::hardware_field(const rm::FieldInfo& f) const {
+  if (same(f, rm::kStatusInFrame)) return in_frame_;
+  if (same(f, rm::kStatusParamsPending)) return pending_;
+  if (same(f, rm::kStatusOverflow)) return overflow_;
+  if (same(f, rm::kStatusSyncLost)) return sync_lost_;
+  if (same(f, rm::kStatusParamsRejected)) return rejected_;
+  if (same(f, rm::kFrameCountLo)) return frames_done_ & 0xFFu;
+  if (same(f, rm::kFrameCountHi)) return frame_count_hi_latch_;
+  if (same(f, rm::kWindow)) return static_cast<unsigned>(window_);
+  if (same(f, rm::kNumUnits)) return static_cast<unsigned>(num_units_);
+  return 0;
+}
+
+std::uint8_t FpgaRegisters::peek(std::uint8_t address) const {
+  unsigned v = 0;
+  for (const auto& f : rm::kFields) {
+    if (f.address != address) continue;
+    unsigned fv = 0;
+    switch (f.access) {
+      case rm::Access::kReadWrite: fv = field(address, f.lsb, f.width); break;
+      case rm::Access::kWrite1Pulse: fv = 0; break;
+      case rm::Access::kReadOnly: fv = f.constant ? f.reset : hardware_field(f); break;
+    }
+    v |= (fv << f.lsb) & f.mask();
+  }
+  return static_cast<std::uint8_t>(v);
+}
+
+std::uint8_t FpgaRegisters::read(std::uint8_t address) {
+  const std::uint8_t v = peek(address);
+  if (address == rm::kFrameCountLo.address)
+    frame_count_hi_latch_ = static_cast<std::uint8_t>(frames_done_ >> 8);
+  return v;
+}
+
+void FpgaRegisters::write(std::uint8_t address, std::uint8_t value) {
+  for (const auto& f : rm::kFields) {
+    if (f.address != address) continue;
+    if (f.access == rm::Access::kReadWrite) {
+      stored_[address] = static_cast<std::uint8_t>((stored_[address] & ~f.mask()) | (value & f.mask()));
+      if (f.shadowed) pending_ = true;
+    } else if (f.access == rm::Access::kWrite1Pulse && (value & f.mask()) != 0 &&
+               same(f, rm::kCtrlSoftReset)) {
+      overflow_ = sync_lost_ = rejected_ = false;
+      in_frame_ = false;
+    }
+  }
+}
+
+bool FpgaRegisters::frame_start() {
+  if (!enabled()) return false;
+  in_frame_ = true;
+  auto get = [&](const rm::FieldInfo& f) { return field(f.address, f.lsb, f.width); };
+  if (get(rm::kCtrlParamHold) != 0) return true;
+  pending_ = false;
+  bool ok = true;
+  for (const rm::FieldInfo* f : {&rm::kDispMin, &rm::kDispMax, &rm::kTextureMin, &rm::kScoreMin,
+                                 &rm::kAmbiguityMin, &rm::kReliabilityMin, &rm::kOutputMode}) {
+    const unsigned v = get(*f);
+    ok = ok && v >= f->min && v <= f->max;
+  }
+  ok = ok && get(rm::kDispMax) >= get(rm::kDispMin) + 2;
+  if (!ok) {
+    rejected_ = true;
+    return true;
+  }
+  auto u8 = [&](const rm::FieldInfo& f) { return static_cast<std::uint8_t>(get(f)); };
+  active_ = hls::EngineParams{u8(rm::kDispMin),      u8(rm::kDispMax),
+                              u8(rm::kTextureMin),   u8(rm::kScoreMin),
+                              u8(rm::kAmbiguityMin), u8(rm::kReliabilityMin)};
+  active_mode_ = static_cast<int>(get(rm::kOutputMode));
+  return true;
+}
+
+void FpgaRegisters::frame_done() {
+  in_frame_ = false;
+  ++frames_done_;
+}
+
+}  // namespace stereowalk::board

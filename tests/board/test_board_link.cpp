@@ -1,0 +1,168 @@
+// The serial parameter link end to end on the simulated board: the host's client talks over a
+// 115200-baud UART to the firmware, which drives the Verilated FPGA's bus pins and the camera
+// sensors' SCCB bus, while frames stream through the FPGA and are checked against the model.
+#include <algorithm>
+#include <cstdint>
+#include <iostream>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../common/test_seed.hpp"
+#include "stereowalk/board/board.hpp"
+#include "stereowalk/board/fpga_registers.hpp"
+#include "stereowalk/link/link_client.hpp"
+#include "stereowalk/link/link_protocol.h"
+#include "stereowalk/regmap/camera_regs.hpp"
+#include "stereowalk/regmap/stereo_regs.hpp"
+#include "stereowalk/scene/renderer.hpp"
+#include "stereowalk/scene/scenes.hpp"
+
+namespace {
+
+namespace board = stereowalk::board;
+namespace cosim = stereowalk::cosim;
+namespace hls = stereowalk::hls;
+namespace link = stereowalk::link;
+namespace rm = stereowalk::regmap;
+namespace cam = stereowalk::regmap::camera;
+using stereowalk::test::test_seed;
+
+cosim::FramePair rendered(std::uint64_t seed) {
+  const auto rig = stereowalk::scene::make_head_rig();
+  const auto pair =
+      stereowalk::scene::render(stereowalk::scene::make_random_scene(seed), rig, {}, seed, 2);
+  return {pair.left, pair.right};
+}
+
+board::BoardOptions quick_board(std::uint64_t seed) {
+  board::BoardOptions o;
+  o.engine.seed = seed;
+  return o;
+}
+
+double mean(const stereowalk::Plane<std::uint8_t>& p) {
+  double s = 0;
+  for (int y = 0; y < p.height(); ++y)
+    for (int x = 0; x < p.width(); ++x) s += p.at(x, y);
+  return s / (static_cast<double>(p.width()) * p.height());
+}
+
+// A disparity range and reliability thresholds committed through the link in the middle of a
+// run change the next frame the RTL computes, which matches the model with the new set bit for
+// bit; the frames before keep the old set.
+TEST(BoardLink, CommittedParametersReachTheNextFrameBitExact) {
+  const std::uint64_t seed = test_seed(61);
+  board::Board b(quick_board(seed));
+  link::LinkClient client(b);
+  const auto frame = rendered(seed);
+  b.start_frames(3, [&](int) { return frame; });
+  b.run_until_frames_started(1);
+  hls::EngineParams p = hls::EngineParams::defaults();
+  p.disp_min = 6;
+  p.disp_max = 44;
+  p.score_min = 100;
+  p.reliability_min = 40;
+  p.ambiguity_min = 24;
+  const std::vector<std::pair<std::uint8_t, std::uint8_t>> set = {
+      {rm::kDispMin.address, p.disp_min}, {rm::kDispMax.address, p.disp_max},
+      {rm::kScoreMin.address, p.score_min}, {rm::kReliabilityMin.address, p.reliability_min},
+      {rm::kAmbiguityMin.address, p.ambiguity_min}};
+  client.commit(set);
+  const cosim::CosimReport r = b.finish_frames();
+  ASSERT_TRUE(r.ok()) << r.mismatches() << " mismatches, " << r.frames.size() << " of "
+                      << r.frames_expected << " frames";
+  ASSERT_EQ(r.frames.size(), 3u);
+  EXPECT_EQ(r.frames[0].frame.header.params, hls::EngineParams::defaults());
+  EXPECT_EQ(r.frames.back().frame.header.params, p);
+  EXPECT_NE(r.frames[0].frame.disparity.flags, r.frames.back().frame.disparity.flags);
+  // CTRL.PARAM_HOLD is released, nothing was refused.
+  EXPECT_EQ(client.read_register(rm::kCtrlEnable.address), rm::kCtrlEnable.mask());
+  EXPECT_EQ(client.read_register(rm::kStatusInFrame.address) & rm::kStatusParamsRejected.mask(), 0);
+}
+
+// A camera gain set through the link changes the images the FPGA sees from the next frame on
+// (twice the gain: twice the signal, below saturation), and the RTL still matches the model.
+TEST(BoardLink, CameraGainChangesTheImages) {
+  const std::uint64_t seed = test_seed(62);
+  board::Board b(quick_board(seed));
+  link::LinkClient client(b);
+  const auto frame = rendered(seed);
+  b.start_frames(2, [&](int) { return frame; });
+  b.run_until_frames_started(1);
+  for (std::uint8_t s = 0; s < 2; ++s) client.write_camera(s, cam::kGain.address, 32);
+  EXPECT_EQ(client.read_camera(1, cam::kGain.address), 32);
+  const cosim::CosimReport r = b.finish_frames();
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(b.captured().size(), 2u);
+  const auto& before = b.captured()[0].left;
+  const auto& after = b.captured()[1].left;
+  EXPECT_EQ(before, frame.left);  // reset gain, neutral light: the scene as rendered
+  long doubled = 0, dark = 0;
+  for (int y = 0; y < before.height(); ++y)
+    for (int x = 0; x < before.width(); ++x) {
+      if (before.at(x, y) >= 120 || before.at(x, y) == 0) continue;
+      ++dark;
+      doubled += after.at(x, y) == 2 * before.at(x, y);
+    }
+  EXPECT_GT(dark, 1000);
+  EXPECT_EQ(doubled, dark);
+  EXPECT_GT(mean(after), 1.5 * mean(before));
+}
+
+// The registers the RTL shows through the firmware equal the software model of the register
+// block after the same writes (FpgaRegisters, which the firmware tests and the model engine
+// use), including refused writes that must change nothing.
+TEST(BoardLink, RegisterDumpMatchesTheRegisterModel) {
+  const std::uint64_t seed = test_seed(63);
+  board::Board b(quick_board(seed));
+  link::LinkClient client(b);
+  board::FpgaRegisters model(7, 64);
+  std::mt19937_64 rng(seed);
+  for (int i = 0; i < 12; ++i) {
+    const auto address = static_cast<std::uint8_t>(rng() % rm::kRegisters.size());
+    const auto value = static_cast<std::uint8_t>(rng());
+    const link::Response resp =
+        client.transact(LINK_CMD_REG_WRITE, std::vector<std::uint8_t>{address, value});
+    if (resp.ok()) model.write(address, value);
+    else EXPECT_TRUE(resp.status == LINK_NACK_READ_ONLY || resp.status == LINK_NACK_OUT_OF_RANGE)
+        << link::status_name(resp.status);
+  }
+  const auto dump = client.read_block(0, static_cast<std::uint8_t>(rm::kRegisters.size()));
+  for (const auto& r : rm::kRegisters) {
+    if (r.address == rm::kFrameCountHi.address) continue;  // latched by the LO read
+    EXPECT_EQ(int{dump[r.address]}, int{model.read(r.address)}) << r.name;
+  }
+}
+
+// Garbage on the line (not a frame, a frame with a bad CRC, an unknown command) is answered
+// with a NACK or not at all, changes no register, and the next request works.
+TEST(BoardLink, GarbageOnTheLineChangesNothing) {
+  const std::uint64_t seed = test_seed(64);
+  board::Board b(quick_board(seed));
+  link::LinkClient client(b);
+  const auto before = client.read_block(0, static_cast<std::uint8_t>(rm::kRegisters.size()));
+  std::vector<std::uint8_t> bad_crc =
+      link::encode_request(9, LINK_CMD_REG_WRITE, std::vector<std::uint8_t>{rm::kScratch.address, 7});
+  bad_crc[bad_crc.size() - 2] ^= 0x40;
+  std::mt19937_64 rng(seed);
+  std::vector<std::uint8_t> noise(50);
+  for (auto& n : noise) n = static_cast<std::uint8_t>(rng() | 1);  // no delimiter inside
+  noise.push_back(0);
+  for (const auto& bytes : {noise, bad_crc,
+                            link::encode_request(10, 0x7E, std::vector<std::uint8_t>{1, 2})}) {
+    for (const auto& reply : client.send_raw(bytes, std::chrono::milliseconds(10))) {
+      ASSERT_TRUE(reply.crc_ok);
+      EXPECT_NE(reply.frame[LINK_OFFSET_STATUS], LINK_OK);
+    }
+  }
+  EXPECT_EQ(client.ping(std::vector<std::uint8_t>{0, 1, 0}), (std::vector<std::uint8_t>{0, 1, 0}));
+  EXPECT_EQ(client.read_block(0, static_cast<std::uint8_t>(rm::kRegisters.size())), before);
+  const link::LinkStatus s = client.status();
+  EXPECT_GE(s.crc_errors + s.framing_errors, 2);
+  EXPECT_EQ(client.counters().timeouts, 0);
+}
+
+}  // namespace
