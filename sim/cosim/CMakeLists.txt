@@ -50,7 +50,8 @@ add_library(stereowalk_cosim STATIC src/engine_cosim.cpp)
 target_include_directories(stereowalk_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stereowalk_cosim
   PUBLIC stereowalk_hls stereowalk_video
-  PRIVATE stereowalk_engine_rtl stereowalk_cosim_bus stereowalk_regmap stereowalk_warnings)
+  PRIVATE stereowalk_engine_rtl stereowalk_cosim_bus stereowalk_regmap stereowalk_fpga_registers
+          stereowalk_warnings)
 target_compile_definitions(stereowalk_cosim PRIVATE
   STEREOWALK_ENGINE_WIDTH=${STEREOWALK_ENGINE_WIDTH}
   STEREOWALK_ENGINE_HEIGHT=${STEREOWALK_ENGINE_HEIGHT}

@@ -12,6 +12,7 @@
 #include <verilated_fst_c.h>
 
 #include "Vstereo_engine.h"
+#include "stereowalk/board/fpga_registers.hpp"
 #include "stereowalk/cosim/mcu_bus_driver.hpp"
 #include "stereowalk/regmap/stereo_regs.hpp"
 
@@ -48,50 +49,6 @@ std::vector<ScheduledWrite> parameter_writes(const hls::EngineParams& p, int mod
 }
 
 namespace {
-
-// The software view of the registers, and what a frame start makes of the shadowed ones (the
-// RTL's rule: nothing while CTRL.PARAM_HOLD is set; else every field in its range and
-// DISP_MAX >= DISP_MIN + 2, or the previous set).
-class ParamMirror {
- public:
-  ParamMirror() {
-    for (const auto& f : rm::kFields)
-      if (f.access == rm::Access::kReadWrite)
-        reg_[f.address] = static_cast<std::uint8_t>(reg_[f.address] | (f.reset << f.lsb));
-  }
-  void write(std::uint8_t address, std::uint8_t value) {
-    for (const auto& f : rm::kFields)
-      if (f.address == address && f.access == rm::Access::kReadWrite)
-        reg_[address] = static_cast<std::uint8_t>((reg_[address] & ~f.mask()) | (value & f.mask()));
-  }
-  bool enabled() const { return field(rm::kCtrlEnable) != 0; }
-  void commit() {
-    if (field(rm::kCtrlParamHold) != 0) return;  // CTRL.PARAM_HOLD: the set is being written
-    bool ok = true;
-    for (const rm::FieldInfo* f : {&rm::kDispMin, &rm::kDispMax, &rm::kTextureMin, &rm::kScoreMin,
-                                   &rm::kAmbiguityMin, &rm::kReliabilityMin, &rm::kOutputMode}) {
-      const unsigned v = field(*f);
-      ok = ok && v >= f->min && v <= f->max;
-    }
-    ok = ok && field(rm::kDispMax) >= field(rm::kDispMin) + 2;
-    if (!ok) return;
-    auto u8 = [&](const rm::FieldInfo& f) { return static_cast<std::uint8_t>(field(f)); };
-    active_ = hls::EngineParams{u8(rm::kDispMin),     u8(rm::kDispMax),
-                                u8(rm::kTextureMin),  u8(rm::kScoreMin),
-                                u8(rm::kAmbiguityMin), u8(rm::kReliabilityMin)};
-    active_mode_ = static_cast<int>(field(rm::kOutputMode));
-  }
-  const hls::EngineParams& active() const { return active_; }
-  int active_mode() const { return active_mode_; }
-
- private:
-  unsigned field(const rm::FieldInfo& f) const {
-    return (reg_[f.address] >> f.lsb) & ((1u << f.width) - 1u);
-  }
-  std::array<std::uint8_t, 256> reg_{};
-  hls::EngineParams active_ = hls::EngineParams::defaults();
-  int active_mode_ = static_cast<int>(rm::kOutputMode.reset);
-};
 
 struct StartedFrame {
   int input_index;
@@ -167,7 +124,7 @@ class EngineCosim::Impl {
   CosimReport finish();
   void queue_bus_write(std::uint8_t address, std::uint8_t value) {
     bus_.queue_write(address, value);
-    mirror_.write(address, value);
+    registers_.write(address, value);
   }
   void queue_bus_read(std::uint8_t address) { bus_.queue_read(address); }
   bool bus_idle() const { return bus_.idle(); }
@@ -243,6 +200,7 @@ class EngineCosim::Impl {
       // A new epoch: the engine numbers frames from 0 again, and leaves reset two edges later.
       ++epoch_;
       epoch_start_ = cycle_ + 2;
+      registers_ = board::FpgaRegisters(STEREOWALK_ENGINE_WINDOW, STEREOWALK_ENGINE_UNITS);
       started_.emplace_back();
     }
   }
@@ -254,7 +212,7 @@ class EngineCosim::Impl {
       const ScheduledWrite& w = writes_[next_write_];
       if (w.frame > frame || (w.frame == frame && w.pixel > pixel)) break;
       bus_.queue_write(w.address, w.value);
-      mirror_.write(w.address, w.value);
+      registers_.write(w.address, w.value);
       ++next_write_;
     }
   }
@@ -286,7 +244,9 @@ class EngineCosim::Impl {
   std::unique_ptr<Vstereo_engine> top_;
   std::unique_ptr<VerilatedFstC> trace_;
   video::Bt656Decoder decoder_;
-  ParamMirror mirror_;
+  // What the registers must hold, from the writes as they go on the bus (frame starts wait
+  // for the bus, so none falls inside a write): the parameters each frame must use.
+  board::FpgaRegisters registers_{STEREOWALK_ENGINE_WINDOW, STEREOWALK_ENGINE_UNITS};
   std::vector<ScheduledWrite> writes_;
   std::size_t next_write_ = 0;
   std::uint64_t cycle_ = 0;
@@ -345,11 +305,8 @@ void EngineCosim::Impl::feed_step() {
   const bool counts = ready && !in_reset_ && cycle_ >= epoch_start_;
   const std::uint64_t c = cycle_;
   cycle();
-  if (f.i == 0 && counts) {
-    mirror_.commit();
-    if (mirror_.enabled())
-      started_[epoch_].push_back({f.k, c, mirror_.active(), mirror_.active_mode()});
-  }
+  if (f.i == 0 && counts && registers_.frame_start())
+    started_[epoch_].push_back({f.k, c, registers_.active_params(), registers_.active_mode()});
   if (!ready) return;
   f.holding = false;
   f.prepared = false;

@@ -109,7 +109,8 @@ class EngineCosim {
   //   sim.start(n, source);                 // the camera will send n frames
   //   while (!sim.camera_done()) { sim.step(); ... queue_bus_*, bus_idle(), take_read() }
   //   CosimReport r = sim.finish();         // waits for the last outputs and checks them
-  // A frame start waits while a bus cycle is queued or running (see ParamMirror).
+  // A frame start waits while a bus cycle is queued or running (the expected registers follow the
+  // writes as they are queued).
   void start(int frames, FrameSource source, const std::vector<ScheduledWrite>& writes = {});
   void step();  // one clock cycle (the camera idles, with garbage on its inputs, when done)
   bool camera_done() const;
