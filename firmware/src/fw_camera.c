@@ -7,12 +7,19 @@
 
 #define CAMERA_RESET_MS 2u /* the sensor needs 1 ms; the counter may tick just after the write */
 
-static uint8_t restarting[LINK_CAMERA_COUNT];
-static uint16_t restart_at[LINK_CAMERA_COUNT];
+static FW_XDATA uint8_t restarting[LINK_CAMERA_COUNT];
+static FW_XDATA uint16_t restart_at[LINK_CAMERA_COUNT];
 
 void fw_camera_init(void) {
   uint8_t i;
   for (i = 0; i < LINK_CAMERA_COUNT; ++i) restarting[i] = 0;
+}
+
+void fw_camera_poll(void) {
+  uint8_t i;
+  for (i = 0; i < LINK_CAMERA_COUNT; ++i)
+    if (restarting[i] && (uint16_t)(hal_millis() - restart_at[i]) >= CAMERA_RESET_MS)
+      restarting[i] = 0;
 }
 
 /* LINK_OK when the sensor may be addressed now. */

@@ -8,13 +8,13 @@
 
 /* The response being built and, afterwards, the one a retry gets again. */
 static FW_XDATA uint8_t response[LINK_PACKET_MAX];
-static uint8_t response_length;
+static FW_XDATA uint8_t response_length;
 static FW_XDATA uint8_t encoded[LINK_ENCODED_MAX];
 
 /* The last request answered: a retry has the same SEQ and CRC. */
-static uint8_t last_valid;
-static uint8_t last_seq;
-static uint16_t last_crc;
+static FW_XDATA uint8_t last_valid;
+static FW_XDATA uint8_t last_seq;
+static FW_XDATA uint16_t last_crc;
 
 void fw_link_init(void) {
   last_valid = 0;
@@ -23,28 +23,40 @@ void fw_link_init(void) {
   response_length = 0;
 }
 
-static void send_response(void) {
-  uint8_t n = link_cobs_encode(response, response_length, encoded);
+/* The NACK of a frame that is no request (too short, bad CRC), from its own buffer: the retry
+ * memory (response, last_seq, last_crc) keeps the last request's answer. */
+static FW_XDATA uint8_t frame_nack[LINK_RESPONSE_HEADER + LINK_CRC_BYTES];
+
+/* Fills in a response's header and CRC (its payload already at LINK_RESPONSE_HEADER); returns
+ * its length. A NACK carries no payload. */
+static uint8_t seal(FW_XDATA uint8_t *packet, uint8_t seq, uint8_t cmd, uint8_t status,
+                    uint8_t payload_length) {
+  uint16_t crc;
+  uint8_t n;
+  if (status != LINK_OK) {
+    payload_length = 0;
+    ++fw_counters.nacks;
+  }
+  packet[LINK_OFFSET_SEQ] = seq;
+  packet[LINK_OFFSET_CMD] = (uint8_t)(cmd | LINK_RESPONSE_FLAG);
+  packet[LINK_OFFSET_STATUS] = status;
+  packet[LINK_OFFSET_RESPONSE_LEN] = payload_length;
+  n = (uint8_t)(LINK_RESPONSE_HEADER + payload_length);
+  crc = link_crc16(packet, n);
+  packet[n++] = (uint8_t)(crc >> 8);
+  packet[n++] = (uint8_t)crc;
+  return n;
+}
+
+static void send_packet(FW_XDATA const uint8_t *packet, uint8_t length) {
+  const uint8_t n = link_cobs_encode(packet, length, encoded);
   uint8_t i;
   for (i = 0; i < n; ++i) hal_uart_send(encoded[i]);
   hal_uart_send(LINK_FRAME_DELIMITER);
 }
 
-/* Fills in the header and CRC of `response` (payload already at LINK_RESPONSE_HEADER). */
-static void finish(uint8_t seq, uint8_t cmd, uint8_t status, uint8_t payload_length) {
-  uint16_t crc;
-  if (status != LINK_OK) {
-    payload_length = 0;
-    ++fw_counters.nacks;
-  }
-  response[LINK_OFFSET_SEQ] = seq;
-  response[LINK_OFFSET_CMD] = (uint8_t)(cmd | LINK_RESPONSE_FLAG);
-  response[LINK_OFFSET_STATUS] = status;
-  response[LINK_OFFSET_RESPONSE_LEN] = payload_length;
-  response_length = (uint8_t)(LINK_RESPONSE_HEADER + payload_length);
-  crc = link_crc16(response, response_length);
-  response[response_length++] = (uint8_t)(crc >> 8);
-  response[response_length++] = (uint8_t)crc;
+static void send_frame_nack(uint8_t seq, uint8_t cmd, uint8_t status) {
+  send_packet(frame_nack, seal(frame_nack, seq, cmd, status, 0));
 }
 
 /* ---- Register checks ---------------------------------------------------------------------- */
@@ -125,7 +137,7 @@ static uint8_t cmd_param_commit(FW_XDATA const uint8_t *p, uint8_t n, FW_XDATA u
 }
 
 static uint8_t cmd_status(uint8_t n, FW_XDATA uint8_t *out, uint8_t *out_length) {
-  fw_counters_t c;
+  static FW_XDATA fw_counters_t c; /* static: 12 bytes of locals would not fit in data */
   if (n != 0u) return LINK_NACK_BAD_LENGTH;
   out[0] = hal_fpga_read(STEREO_REG_STATUS);
   put_u16(out + 1, frame_count());
@@ -208,10 +220,8 @@ void fw_link_handle(FW_XDATA uint8_t *packet, uint8_t length) {
   }
   if (n < LINK_REQUEST_MIN) {
     /* Too short to carry a CRC: answered with what it has, never executed. */
-    finish(n > 0u ? packet[LINK_OFFSET_SEQ] : 0u, n > 1u ? packet[LINK_OFFSET_CMD] : 0u,
-           LINK_NACK_BAD_LENGTH, 0);
-    send_response();
-    last_valid = 0;
+    send_frame_nack(n > 0u ? packet[LINK_OFFSET_SEQ] : 0u, n > 1u ? packet[LINK_OFFSET_CMD] : 0u,
+                    LINK_NACK_BAD_LENGTH);
     return;
   }
   seq = packet[LINK_OFFSET_SEQ];
@@ -219,14 +229,12 @@ void fw_link_handle(FW_XDATA uint8_t *packet, uint8_t length) {
   crc = (uint16_t)((uint16_t)packet[n - 2u] << 8 | packet[n - 1u]);
   if (link_crc16(packet, (uint8_t)(n - LINK_CRC_BYTES)) != crc) {
     ++fw_counters.crc_errors;
-    finish(seq, cmd, LINK_NACK_BAD_CRC, 0);
-    send_response();
-    last_valid = 0;
+    send_frame_nack(seq, cmd, LINK_NACK_BAD_CRC);
     return;
   }
   if (last_valid && seq == last_seq && crc == last_crc) {
     ++fw_counters.retries; /* the host missed our answer: the same answer, nothing done again */
-    send_response();
+    send_packet(response, response_length);
     return;
   }
   if (packet[LINK_OFFSET_REQUEST_LEN] != (uint8_t)(n - LINK_REQUEST_MIN) ||
@@ -238,9 +246,9 @@ void fw_link_handle(FW_XDATA uint8_t *packet, uint8_t length) {
     status = execute(cmd, packet + LINK_REQUEST_HEADER, packet[LINK_OFFSET_REQUEST_LEN],
                      response + LINK_RESPONSE_HEADER, &out_length);
   }
-  finish(seq, cmd, status, out_length);
+  response_length = seal(response, seq, cmd, status, out_length);
   last_valid = 1;
   last_seq = seq;
   last_crc = crc;
-  send_response();
+  send_packet(response, response_length);
 }

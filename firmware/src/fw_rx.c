@@ -9,7 +9,7 @@
 #error "FW_RX_RING_SIZE must be a power of two, at most 128"
 #endif
 
-fw_counters_t fw_counters;
+FW_XDATA fw_counters_t fw_counters;
 
 /* Written by the interrupt only: ring_head, the data and the error bits at ring_head. */
 static FW_XDATA volatile uint8_t ring[FW_RX_RING_SIZE];
@@ -104,5 +104,6 @@ void fw_poll(void) {
     take_byte(byte, error);
     worked = 1;
   }
+  fw_camera_poll();
   if (!worked) hal_idle();
 }
