@@ -1,19 +1,21 @@
 # The simulated stereo board.
 #   stereowalk_fpga_registers  the FPGA's register block as software (FpgaRegisters): the
 #                              co-simulation's expectation of the RTL, the firmware tests' FPGA
-#   stereowalk_board           the UART line; with STEREOWALK_RTL the Board itself: the firmware
-#                              (port/host) as its microcontroller, the camera sensors and the
-#                              Verilated FPGA
+#   stereowalk_board           the Board: the firmware (port/host) as its microcontroller, a
+#                              bit-level UART, the camera sensors, and the FPGA: the model
+#                              engine always, the Verilated RTL with STEREOWALK_RTL
 add_library(stereowalk_fpga_registers STATIC src/fpga_registers.cpp)
 target_include_directories(stereowalk_fpga_registers PUBLIC include)
 target_link_libraries(stereowalk_fpga_registers PUBLIC stereowalk_hls stereowalk_regmap
                       PRIVATE stereowalk_warnings)
 
-add_library(stereowalk_board STATIC src/uart.cpp)
+add_library(stereowalk_board STATIC src/uart.cpp src/board.cpp src/model_fpga.cpp src/rtl_fpga.cpp)
 target_include_directories(stereowalk_board PUBLIC include)
-target_link_libraries(stereowalk_board PUBLIC stereowalk_fpga_registers PRIVATE stereowalk_warnings)
+target_link_libraries(stereowalk_board
+  PUBLIC stereowalk_fpga_registers stereowalk_cosim_types stereowalk_camera stereowalk_link
+         stereowalk_firmware_host
+  PRIVATE stereowalk_video stereowalk_warnings)
 if(STEREOWALK_RTL)
-  target_sources(stereowalk_board PRIVATE src/board.cpp)
-  target_link_libraries(stereowalk_board
-    PUBLIC stereowalk_cosim stereowalk_camera stereowalk_link stereowalk_firmware_host)
+  target_link_libraries(stereowalk_board PRIVATE stereowalk_cosim)
+  target_compile_definitions(stereowalk_board PRIVATE STEREOWALK_HAS_RTL=1)
 endif()

@@ -5,13 +5,14 @@ target_include_directories(stereowalk_engine_config PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(stereowalk_engine_config PUBLIC stereowalk_hls CLI11::CLI11
   PRIVATE stereowalk_regmap nlohmann_json::nlohmann_json stereowalk_warnings)
 
-add_executable(stereowalk main.cpp cmd_render.cpp cmd_match.cpp cmd_evaluate.cpp)
+add_executable(stereowalk main.cpp cmd_render.cpp cmd_match.cpp cmd_evaluate.cpp cmd_link.cpp
+  link_script.cpp)
 target_link_libraries(stereowalk PRIVATE stereowalk_engine_config stereowalk_scene stereowalk_hls stereowalk_io stereowalk_eval
-  stereowalk_regmap CLI11::CLI11 nlohmann_json::nlohmann_json opencv_calib3d opencv_core
+  stereowalk_regmap stereowalk_board stereowalk_link CLI11::CLI11 nlohmann_json::nlohmann_json opencv_calib3d opencv_core
   stereowalk_warnings)
 if(STEREOWALK_RTL)
-  # `cosim`, `link` and `match --engine rtl` run the Verilated engine.
-  target_sources(stereowalk PRIVATE cmd_cosim.cpp cmd_link.cpp link_script.cpp)
-  target_link_libraries(stereowalk PRIVATE stereowalk_cosim stereowalk_board stereowalk_link)
+  # `cosim`, `match --engine rtl` and `link --engine rtl` run the Verilated engine.
+  target_sources(stereowalk PRIVATE cmd_cosim.cpp)
+  target_link_libraries(stereowalk PRIVATE stereowalk_cosim)
   target_compile_definitions(stereowalk PRIVATE STEREOWALK_HAS_RTL=1)
 endif()

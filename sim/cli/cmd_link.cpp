@@ -1,5 +1,6 @@
 // `stereowalk link`: the host's link client against the simulated board (the firmware as the
-// microcontroller, the Verilated FPGA, the camera sensors), applying a script.
+// microcontroller, the FPGA (Verilated RTL or model engine), the camera sensors), applying a
+// script.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -17,6 +18,7 @@ namespace {
 
 struct LinkCliOptions {
   std::filesystem::path script;
+  std::string engine = board::rtl_available() ? "rtl" : "model";
   int baud = 115200;
   bool json = false;
 };
@@ -25,6 +27,9 @@ int run_link(const LinkCliOptions& o) {
   const std::vector<ScriptCommand> script = load_link_script(o.script);  // all checked first
   board::BoardOptions bo;
   bo.baud = o.baud;
+  if (o.engine == "rtl" && !board::rtl_available())
+    throw InputError("--engine rtl: this build has no RTL (configured with STEREOWALK_RTL=OFF)");
+  bo.fpga = o.engine == "rtl" ? board::FpgaKind::kRtl : board::FpgaKind::kModel;
   board::Board board(bo);
   link::LinkClient client(board);
   BoardScriptHost host(board);
@@ -40,6 +45,7 @@ int run_link(const LinkCliOptions& o) {
                               {"client", {{"requests", cc.requests}, {"retries", cc.retries},
                                           {"timeouts", cc.timeouts}, {"discarded", cc.discarded}}},
                               {"baud", o.baud},
+                              {"engine", o.engine},
                               {"simulated_ms", sim_ms}};
     std::printf("%s\n", j.dump().c_str());
   } else {
@@ -59,6 +65,10 @@ void add_link_command(CLI::App& app) {
       "link", "Apply a link script to the simulated board (firmware, RTL, cameras) over its UART");
   cmd->add_option("--script", opts->script, "The script, one command a line (see README)")
       ->required();
+  cmd->add_option("--engine", opts->engine,
+                  "The board's FPGA: rtl (Verilated, the default when built) or model (the "
+                  "register block and the bit-accurate model; fast)")
+      ->check(CLI::IsMember({"rtl", "model"}));
   cmd->add_option("--baud", opts->baud, "UART baud rate (default 115200)")
       ->check(CLI::Range(1200, 3000000));
   cmd->add_flag("--json", opts->json, "Print one JSON line");

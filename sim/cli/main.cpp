@@ -13,8 +13,8 @@ int main(int argc, char** argv) {
   stereowalk::cli::add_evaluate_command(app);
 #ifdef STEREOWALK_HAS_RTL
   stereowalk::cli::add_cosim_command(app);
-  stereowalk::cli::add_link_command(app);
 #endif
+  stereowalk::cli::add_link_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -8,6 +8,12 @@ add_library(stereowalk::cosim_bus ALIAS stereowalk_cosim_bus)
 target_include_directories(stereowalk_cosim_bus INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # ---- end of stereowalk_cosim_bus -----------------------------------------------------------------
 
+# stereowalk_cosim_types: frames in, camera timing, reports out (include/stereowalk/cosim/
+# frames.hpp), shared by the co-simulation and the board's model engine; no Verilator.
+add_library(stereowalk_cosim_types INTERFACE)
+target_include_directories(stereowalk_cosim_types INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(stereowalk_cosim_types INTERFACE stereowalk_hls stereowalk_video)
+
 # ---- stereowalk_cosim: the Verilated engine, driven and checked against the model -------------
 if(NOT STEREOWALK_RTL)
   return()
@@ -49,7 +55,7 @@ verilate(stereowalk_engine_rtl
 add_library(stereowalk_cosim STATIC src/engine_cosim.cpp)
 target_include_directories(stereowalk_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stereowalk_cosim
-  PUBLIC stereowalk_hls stereowalk_video
+  PUBLIC stereowalk_cosim_types
   PRIVATE stereowalk_engine_rtl stereowalk_cosim_bus stereowalk_regmap stereowalk_fpga_registers
           stereowalk_warnings)
 target_compile_definitions(stereowalk_cosim PRIVATE

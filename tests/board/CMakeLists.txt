@@ -1,7 +1,8 @@
 # The simulated board end to end: the host's link client over the UART, the firmware as the
-# microcontroller, the Verilated FPGA and the camera sensors (needs STEREOWALK_RTL).
+# microcontroller, the FPGA (the model engine; with STEREOWALK_RTL also the Verilated RTL) and
+# the camera sensors.
 add_executable(test_board_link test_board_link.cpp)
 target_link_libraries(test_board_link PRIVATE stereowalk_board stereowalk_scene stereowalk_regmap
                       GTest::gtest_main stereowalk_test_warnings)
 gtest_discover_tests(test_board_link TEST_PREFIX board. DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS rtl TIMEOUT 600)
+                     PROPERTIES TIMEOUT 600)

@@ -37,10 +37,22 @@ cosim::FramePair rendered(std::uint64_t seed) {
   return {pair.left, pair.right};
 }
 
-board::BoardOptions quick_board(std::uint64_t seed) {
-  board::BoardOptions o;
-  o.engine.seed = seed;
-  return o;
+// Each test runs on the board with the model engine and, in a build with the RTL, with the
+// Verilated FPGA.
+class BoardLink : public ::testing::TestWithParam<board::FpgaKind> {
+ protected:
+  board::BoardOptions quick_board(std::uint64_t seed) const {
+    board::BoardOptions o;
+    o.fpga = GetParam();
+    o.engine.seed = seed;
+    return o;
+  }
+};
+
+std::vector<board::FpgaKind> fpga_kinds() {
+  std::vector<board::FpgaKind> k{board::FpgaKind::kModel};
+  if (board::rtl_available()) k.push_back(board::FpgaKind::kRtl);
+  return k;
 }
 
 double mean(const stereowalk::Plane<std::uint8_t>& p) {
@@ -53,7 +65,7 @@ double mean(const stereowalk::Plane<std::uint8_t>& p) {
 // A disparity range and reliability thresholds committed through the link in the middle of a
 // run change the next frame the RTL computes, which matches the model with the new set bit for
 // bit; the frames before keep the old set.
-TEST(BoardLink, CommittedParametersReachTheNextFrameBitExact) {
+TEST_P(BoardLink, CommittedParametersReachTheNextFrameBitExact) {
   const std::uint64_t seed = test_seed(61);
   board::Board b(quick_board(seed));
   link::LinkClient client(b);
@@ -85,7 +97,7 @@ TEST(BoardLink, CommittedParametersReachTheNextFrameBitExact) {
 
 // A camera gain set through the link changes the images the FPGA sees from the next frame on
 // (twice the gain: twice the signal, below saturation), and the RTL still matches the model.
-TEST(BoardLink, CameraGainChangesTheImages) {
+TEST_P(BoardLink, CameraGainChangesTheImages) {
   const std::uint64_t seed = test_seed(62);
   board::Board b(quick_board(seed));
   link::LinkClient client(b);
@@ -115,7 +127,7 @@ TEST(BoardLink, CameraGainChangesTheImages) {
 // The registers the RTL shows through the firmware equal the software model of the register
 // block after the same writes (FpgaRegisters, which the firmware tests and the model engine
 // use), including refused writes that must change nothing.
-TEST(BoardLink, RegisterDumpMatchesTheRegisterModel) {
+TEST_P(BoardLink, RegisterDumpMatchesTheRegisterModel) {
   const std::uint64_t seed = test_seed(63);
   board::Board b(quick_board(seed));
   link::LinkClient client(b);
@@ -139,7 +151,7 @@ TEST(BoardLink, RegisterDumpMatchesTheRegisterModel) {
 
 // Garbage on the line (not a frame, a frame with a bad CRC, an unknown command) is answered
 // with a NACK or not at all, changes no register, and the next request works.
-TEST(BoardLink, GarbageOnTheLineChangesNothing) {
+TEST_P(BoardLink, GarbageOnTheLineChangesNothing) {
   const std::uint64_t seed = test_seed(64);
   board::Board b(quick_board(seed));
   link::LinkClient client(b);
@@ -163,6 +175,50 @@ TEST(BoardLink, GarbageOnTheLineChangesNothing) {
   const link::LinkStatus s = client.status();
   EXPECT_GE(s.crc_errors + s.framing_errors, 2);
   EXPECT_EQ(client.counters().timeouts, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Fpga, BoardLink, ::testing::ValuesIn(fpga_kinds()),
+                         [](const auto& info) {
+                           return info.param == board::FpgaKind::kRtl ? "Rtl" : "Model";
+                         });
+
+// The same exchanges on both boards: the same responses, byte for byte, the same register
+// dump, at the same board time (the model's register block is the RTL's, cycle for cycle on
+// the bus).
+TEST(BoardLinkCrossCheck, ModelAndRtlBoardsAnswerAlike) {
+  if (!board::rtl_available()) GTEST_SKIP() << "this build has no RTL";
+  const std::uint64_t seed = test_seed(65);
+  auto run = [&](board::FpgaKind kind) {
+    board::BoardOptions o;
+    o.fpga = kind;
+    o.engine.seed = seed;
+    board::Board b(o);
+    link::LinkClient client(b);
+    std::mt19937_64 rng(seed);
+    std::vector<link::Response> out;
+    for (int i = 0; i < 16; ++i) {
+      const auto address = static_cast<std::uint8_t>(rng() % (rm::kRegisters.size() + 2));
+      const auto value = static_cast<std::uint8_t>(rng());
+      out.push_back(client.transact(LINK_CMD_REG_WRITE, std::vector<std::uint8_t>{address, value}));
+      out.push_back(client.transact(LINK_CMD_REG_READ, std::vector<std::uint8_t>{address}));
+    }
+    out.push_back(client.transact(LINK_CMD_PARAM_COMMIT,
+                                  std::vector<std::uint8_t>{rm::kDispMin.address, 8,
+                                                            rm::kDispMax.address, 50}));
+    out.push_back(client.transact(
+        LINK_CMD_BLOCK_READ,
+        std::vector<std::uint8_t>{0, static_cast<std::uint8_t>(rm::kRegisters.size())}));
+    out.push_back(client.transact(LINK_CMD_STATUS));
+    return std::pair{out, b.now()};
+  };
+  const auto [model, model_time] = run(board::FpgaKind::kModel);
+  const auto [rtl, rtl_time] = run(board::FpgaKind::kRtl);
+  ASSERT_EQ(model.size(), rtl.size());
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    EXPECT_EQ(model[i].status, rtl[i].status) << "exchange " << i;
+    EXPECT_EQ(model[i].payload, rtl[i].payload) << "exchange " << i;
+  }
+  EXPECT_NEAR(static_cast<double>(model_time.count()), static_cast<double>(rtl_time.count()), 5.0);
 }
 
 }  // namespace

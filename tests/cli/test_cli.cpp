@@ -201,3 +201,31 @@ TEST_F(CliTest, RenderRejectsBadArguments) {
 }
 
 }  // namespace
+
+namespace {
+
+// `stereowalk link --engine model` (in every build, also without the RTL): the firmware on the
+// board with the model engine; responses, refusals and the dump.
+TEST_F(CliTest, LinkOnTheModelBoard) {
+  const std::string script = write_file("s.link",
+                                        "commit DISP_MIN=5 DISP_MAX=45\n"
+                                        "write SCRATCH 7\n"
+                                        "write OUTPUT_MODE 3\n"
+                                        "camera left GAIN 48\n");
+  const CmdResult r = run("link --engine model --json --script " + script);
+  EXPECT_EQ(r.status, 1) << r.out;  // OUTPUT_MODE 3 is out of range
+  const auto j = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
+  EXPECT_EQ(j["refused"], 1);
+  EXPECT_EQ(j["responses"][2]["status"], "OUT_OF_RANGE");
+  EXPECT_EQ(j["registers"]["fpga"]["DISP_MIN"], 5);
+  EXPECT_EQ(j["registers"]["fpga"]["OUTPUT_MODE"], 0);
+  EXPECT_EQ(j["registers"]["fpga"]["SCRATCH"], 7);
+  EXPECT_EQ(j["registers"]["cameras"]["left"]["GAIN"], 48);
+  EXPECT_EQ(j["registers"]["cameras"]["right"]["GAIN"], 16);
+  EXPECT_EQ(j["engine"], "model");
+  const CmdResult bad = run("link --engine model --script " + write_file("b.link", "frobnicate\n"));
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("b.link:1:"), std::string::npos) << bad.out;
+}
+
+}  // namespace

@@ -14,13 +14,13 @@ class Board::Hal final : public firmware::HostHal {
  public:
   explicit Hal(Board& b) : b_(b) {}
   std::uint8_t fpga_read(std::uint8_t address) override {
-    b_.engine_.queue_bus_read(address);
-    while (!b_.engine_.bus_idle()) b_.tick();
-    return b_.engine_.take_read();
+    b_.fpga_->queue_bus_read(address);
+    while (!b_.fpga_->bus_idle()) b_.tick();
+    return b_.fpga_->take_read();
   }
   void fpga_write(std::uint8_t address, std::uint8_t value) override {
-    b_.engine_.queue_bus_write(address, value);
-    while (!b_.engine_.bus_idle()) b_.tick();
+    b_.fpga_->queue_bus_write(address, value);
+    while (!b_.fpga_->bus_idle()) b_.tick();
   }
   void uart_send(std::uint8_t byte) override {
     while (b_.mcu_tx_.busy()) b_.tick();  // the previous byte's TI
@@ -69,7 +69,8 @@ double cycles_per_bit(const BoardOptions& o) {
 
 Board::Board(BoardOptions options)
     : options_(std::move(options)),
-      engine_(options_.engine),
+      fpga_(options_.fpga == FpgaKind::kRtl ? make_rtl_fpga(options_.engine)
+                                            : make_model_fpga(options_.engine)),
       cameras_{camera::CameraSensor(options_.left_camera),
                camera::CameraSensor(options_.right_camera)},
       host_tx_(cycles_per_bit(options_)),
@@ -81,7 +82,7 @@ Board::Board(BoardOptions options)
 
 Board::~Board() = default;
 
-std::uint64_t Board::cycle() const { return engine_.cycle(); }
+std::uint64_t Board::cycle() const { return fpga_->cycle(); }
 
 std::uint64_t Board::cycles(std::chrono::microseconds t) const {
   return static_cast<std::uint64_t>(static_cast<double>(t.count()) * 1e-6 * options_.clock_hz);
@@ -93,7 +94,7 @@ std::chrono::microseconds Board::now() const {
 }
 
 void Board::tick() {
-  engine_.step();
+  fpga_->step();
   if (const auto b = mcu_rx_.tick(host_tx_.tick())) firmware_->uart_rx(b->value, b->framing_error);
   if (const auto b = host_rx_.tick(mcu_tx_.tick())) {
     if (b->framing_error) ++line_.host_framing_errors;
@@ -122,7 +123,7 @@ std::size_t Board::read(std::span<std::uint8_t> out, std::chrono::microseconds t
 
 void Board::start_frames(int n, std::function<cosim::FramePair(int)> scene) {
   captured_.clear();
-  engine_.start(n, [this, scene = std::move(scene)](int k) {
+  fpga_->start(n, [this, scene = std::move(scene)](int k) {
     const cosim::FramePair in = scene(k);
     cosim::FramePair seen{cameras_[0].capture(in.left), cameras_[1].capture(in.right)};
     captured_.push_back(seen);
@@ -136,12 +137,12 @@ void Board::run_for(std::chrono::microseconds t) {
 
 void Board::run_until_frames_started(int n) {
   run_until(std::numeric_limits<std::uint64_t>::max(),
-            [&] { return engine_.frames_started() >= n || engine_.camera_done(); });
+            [&] { return fpga_->frames_started() >= n || fpga_->camera_done(); });
 }
 
 cosim::CosimReport Board::finish_frames() {
-  run_until(std::numeric_limits<std::uint64_t>::max(), [&] { return engine_.camera_done(); });
-  return engine_.finish();
+  run_until(std::numeric_limits<std::uint64_t>::max(), [&] { return fpga_->camera_done(); });
+  return fpga_->finish();
 }
 
 camera::CameraSensor& Board::camera(int index) {

@@ -25,18 +25,6 @@ EngineGeometry engine_geometry() {
           STEREOWALK_ENGINE_UNITS};
 }
 
-std::int64_t CosimReport::mismatches() const {
-  std::int64_t n = 0;
-  for (const auto& f : frames) n += f.mismatches;
-  return n;
-}
-
-bool CosimReport::ok() const {
-  if (static_cast<int>(frames.size()) != frames_expected) return false;
-  return std::all_of(frames.begin(), frames.end(),
-                     [](const FrameReport& f) { return f.mismatches == 0 && f.header_ok; });
-}
-
 std::vector<ScheduledWrite> parameter_writes(const hls::EngineParams& p, int mode, int frame,
                                              int pixel) {
   auto w = [&](const rm::FieldInfo& f, unsigned v) {

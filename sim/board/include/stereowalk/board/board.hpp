@@ -1,5 +1,6 @@
 // The simulated stereo board: the firmware (firmware/src, built for the host) runs as the
-// microcontroller; its bus cycles drive the Verilated FPGA's microcontroller pins; its UART runs
+// microcontroller; its bus cycles drive the FPGA's microcontroller bus (the Verilated RTL's
+// pins, or the model engine's register block: see fpga.hpp); its UART runs
 // at a real baud rate against the host's end of the line (this class, a link::ByteStream); its
 // SCCB transfers reach two camera sensor models, which film the rendered scene before the FPGA
 // sees it. One clock: the FPGA's (27 MHz by default, the BT.656 clock); everything else is
@@ -23,7 +24,8 @@
 #include "fw/fw.h"
 #include "stereowalk/board/uart.hpp"
 #include "stereowalk/camera/camera_sensor.hpp"
-#include "stereowalk/cosim/engine_cosim.hpp"
+#include "stereowalk/board/fpga.hpp"
+#include "stereowalk/cosim/frames.hpp"
 #include "stereowalk/link/byte_stream.hpp"
 
 namespace stereowalk::firmware {
@@ -32,7 +34,10 @@ class Firmware;
 
 namespace stereowalk::board {
 
+enum class FpgaKind { kRtl, kModel };
+
 struct BoardOptions {
+  FpgaKind fpga = FpgaKind::kRtl;  // kRtl needs a build with STEREOWALK_RTL
   double clock_hz = 27e6;
   int baud = 115200;
   double sccb_hz = 100e3;
@@ -81,7 +86,7 @@ class Board final : public link::ByteStream {
   std::uint64_t cycles(std::chrono::microseconds t) const;
 
   BoardOptions options_;
-  cosim::EngineCosim engine_;
+  std::unique_ptr<Fpga> fpga_;
   std::array<camera::CameraSensor, 2> cameras_;
   UartTransmitter host_tx_;
   UartReceiver mcu_rx_;

@@ -1,0 +1,43 @@
+// The stereo FPGA as the simulated board sees it: a clock, the microcontroller's bus cycles,
+// the camera stream and what comes out of the video port. Two of them:
+//   make_model_fpga  the register block as software (FpgaRegisters) and the bit-accurate model
+//                    (hls::compute_disparity) behind the same video encoder the host decodes;
+//                    fast, no Verilator
+//   make_rtl_fpga    the Verilated RTL (cosim::EngineCosim), every frame checked against the
+//                    model (only with STEREOWALK_RTL)
+// Both take bus cycles of the same length and start a frame only with the bus idle, so the
+// firmware sees the same registers on either.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "stereowalk/cosim/frames.hpp"
+
+namespace stereowalk::board {
+
+class Fpga {
+ public:
+  virtual ~Fpga() = default;
+  virtual void step() = 0;  // one clock
+  virtual std::uint64_t cycle() const = 0;
+  virtual void queue_bus_write(std::uint8_t address, std::uint8_t value) = 0;
+  virtual void queue_bus_read(std::uint8_t address) = 0;
+  virtual bool bus_idle() const = 0;
+  virtual std::uint8_t take_read() = 0;  // the oldest completed read
+  virtual void start(int frames, cosim::FrameSource source) = 0;
+  virtual bool camera_done() const = 0;
+  virtual int frames_started() const = 0;
+  virtual cosim::CosimReport finish() = 0;  // the remaining frames, and every frame's report
+};
+
+// Clocks of one MOVX cycle on the bus (McuBusDriver's default timing: gap 2, setup 1,
+// strobe 8, hold 1).
+inline constexpr int kBusCycleClocks = 12;
+
+std::unique_ptr<Fpga> make_model_fpga(const cosim::CosimOptions& options);
+bool rtl_available();
+// Throws std::logic_error when the build has no RTL.
+std::unique_ptr<Fpga> make_rtl_fpga(const cosim::CosimOptions& options);
+
+}  // namespace stereowalk::board
