@@ -25,3 +25,4 @@ target_compile_options(stereowalk_firmware_host PRIVATE
   $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wpedantic -Wconversion -Wshadow>
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow>)
 
+add_subdirectory(port/mcs51)

@@ -76,7 +76,7 @@ set(STEREOWALK_REGMAP_MARKDOWN ${_regmap_dir}/registers.md
 set(STEREOWALK_CAMERA_REGMAP_MARKDOWN ${_regmap_dir}/camera-registers.md
     CACHE INTERNAL "The generated camera-registers.md (docs/camera-registers.md must equal it)")
 set(STEREOWALK_REGMAP_C_DIR ${_regmap_dir}
-    CACHE INTERNAL "Directory of the generated C headers stereo_regs.h and camera_regs.h (SDCC -I)")
+    CACHE INTERNAL "Directory holding the generated C headers stereo_regs.h and camera_regs.h (the include root is two levels up: they are included as stereowalk/regmap/*.h)")
 
 # ---- The register block RTL (stereo_regs.sv) ----------------------------------------------------
 # Into the RTL's generated directory, next to stereo_fixed_point.vh. rtl/ is configured after
