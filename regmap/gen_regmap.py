@@ -43,7 +43,8 @@ CPP_ACCESS = {"rw": "Access::kReadWrite", "ro": "Access::kReadOnly", "w1p": "Acc
 NAME_RE = re.compile(r"[A-Z][A-Z0-9]*(?:_[A-Z0-9]+)*")
 BLOCK_NAME_RE = re.compile(r"[a-z][a-z0-9]*(?:_[a-z0-9]+)*")
 
-TOP_KEYS = {"block", "register"}
+TOP_KEYS = {"block", "register", "constraint"}
+CONSTRAINT_KEYS = {"name", "description", "low", "high", "min_gap"}
 BLOCK_KEYS = {"name", "description", "id", "version"}
 REGISTER_KEYS = {"name", "address", "description", "field"}
 FIELD_KEYS = {"name", "lsb", "width", "access", "reset", "min", "max", "shadowed", "source",
@@ -123,6 +124,16 @@ class Register:
 
 
 @dataclass
+class Constraint:
+    """A rule between two fields: high >= low + min_gap (whole-register fields)."""
+    name: str
+    description: str
+    low: "Field"
+    high: "Field"
+    min_gap: int
+
+
+@dataclass
 class Block:
     name: str
     description: str
@@ -130,6 +141,7 @@ class Block:
     version: int
     registers: list[Register]
     source: str  # base name of the map file, for the banners
+    constraints: list[Constraint] = dc_field(default_factory=list)
 
     @property
     def prefix(self) -> str:
@@ -356,6 +368,34 @@ def load(path: str) -> Block:
     block = Block(block_name, block_desc, block_id if block_id is not None else 0,
                   block_version if block_version is not None else 0,
                   sorted(registers, key=lambda r: r.address), source)
+
+    # [[constraint]]: high >= low + min_gap, between two fields of the map
+    con_list = data.get("constraint", [])
+    if not isinstance(con_list, list) or not all(isinstance(c, dict) for c in con_list):
+        err(source, "'constraint' must be an array of tables ([[constraint]])")
+        con_list = []
+    by_stem = {f.stem: f for f in block.fields}
+    for i, c_tbl in enumerate(con_list):
+        where = f"constraint #{i + 1}"
+        unknown_keys(where, c_tbl, CONSTRAINT_KEYS)
+        cname = get_str(where, c_tbl, "name")
+        if cname is not None:
+            where = f"constraint {cname}"
+            if not NAME_RE.fullmatch(cname):
+                err(where, "name must be UPPER_SNAKE_CASE")
+        cdesc = _text(get_str(where, c_tbl, "description", "") or "")
+        ends = []
+        for key in ("low", "high"):
+            stem = get_str(where, c_tbl, key)
+            f = by_stem.get(stem) if stem is not None else None
+            if stem is not None and f is None:
+                err(where, f"{key} {stem!r} is not a field of the map")
+            elif f is not None and not f.writable:
+                err(where, f"{key} {stem!r} is not writable")
+            ends.append(f)
+        gap = get_int(where, c_tbl, "min_gap", 0, ADDRESS_MAX)
+        if cname is not None and None not in ends and gap is not None:
+            block.constraints.append(Constraint(cname, cdesc, ends[0], ends[1], gap))
     if not problems:
         _check_identifiers(block, problems)
     if problems:
@@ -569,6 +609,11 @@ def gen_verilog(block: Block) -> str:
             for suffix, v in (("RESET", f.reset), ("MIN", f.min), ("MAX", f.max)):
                 digits = (f.width + 3) // 4
                 out.append(f"localparam {rng} {n}_{suffix} = {f.width}'h{v:0{digits}X};")
+    for c in block.constraints:
+        out.append("")
+        out.append(f"// {c.name}: {c.high.stem} >= {c.low.stem} + {c.min_gap}" +
+                   (f": {comment_text(c.description)}" if c.description else ""))
+        out.append(f"localparam integer {p}_{c.name}_MIN_GAP = {c.min_gap};")
     out += ["", "// verilator lint_on UNUSEDPARAM", ""]
     return "\n".join(line for line in out if line is not None)
 
@@ -874,6 +919,10 @@ def gen_c(block: Block) -> str:
         "/* Non-zero when a register has a shadowed field: written values take effect at the next",
         "   frame start. */",
         f"#define {p}_REG_IS_SHADOWED(addr) {address_condition(shadowed, 'addr')}",
+        *[line for c in block.constraints for line in (
+            f"/* {c.name}: {c.high.stem} >= {c.low.stem} + {c.min_gap}" +
+            (f": {comment_text(c.description)}" if c.description else "") + " */",
+            f"#define {p}_{c.name}_MIN_GAP {c.min_gap}u")],
         "/* Non-zero when a register exists at addr. */",
         f"#define {p}_REG_IS_MAPPED(addr) {address_condition([r.address for r in block.registers], 'addr')}",
         "/* Non-zero when writing v to the register at addr is legal: the register is writable, v",
@@ -966,6 +1015,10 @@ def gen_cpp(block: Block, namespace: str = "stereowalk::regmap") -> str:
                    f"{CPP_ACCESS[f.access]}, {f.reset}, {f.min}, {f.max}, "
                    f"{'true' if f.shadowed else 'false'}, {'true' if f.constant else 'false'},")
         out.append(f"    {cpp_string(desc)}}};")
+    for c in block.constraints:
+        out.append(f"// {c.name}: {c.high.stem} >= {c.low.stem} + {c.min_gap}" +
+                   (f": {comment_text(c.description)}" if c.description else ""))
+        out.append(f"inline constexpr std::uint32_t k{camel(c.name.lower())}MinGap = {c.min_gap};")
     out.append("")
     out.append("// Every field, by address then lsb.")
     out.append(f"inline constexpr std::array<FieldInfo, {len(fields)}> kFields{{{{")
@@ -1069,6 +1122,12 @@ def gen_markdown(block: Block) -> str:
             out.append(f"| `0x{r.address:02X}` | `{r.name}` | `{f.name}` | `{bits(f)}` | "
                        f"{f.access}{' (const)' if f.constant else ''} | {f.reset} | {rng} | {'yes' if f.shadowed else 'no'} | "
                        f"{md_cell(desc)} |")
+    if block.constraints:
+        out += ["", "Rules between fields (checked by the firmware before it writes, and by the "
+                    "engine at each frame start):", ""]
+        for c in block.constraints:
+            out.append(f"- `{c.name}`: `{c.high.stem} >= {c.low.stem} + {c.min_gap}`" +
+                       (f". {md_cell(c.description)}" if c.description else ""))
     out.append("")
     return "\n".join(out)
 

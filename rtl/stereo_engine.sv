@@ -238,7 +238,7 @@ module stereo_engine (
                      && in_range(8'(reg_disp_max), 8'(STEREO_DISP_MAX_MIN), 8'(STEREO_DISP_MAX_MAX))
                      && in_range(8'(reg_output_mode), 8'(STEREO_OUTPUT_MODE_MIN),
                                  8'(STEREO_OUTPUT_MODE_MAX))
-                     && {1'b0, reg_disp_max} >= {1'b0, reg_disp_min} + 7'd2;
+                     && {1'b0, reg_disp_max} >= {1'b0, reg_disp_min} + 7'(STEREO_DISP_RANGE_MIN_GAP);
   // CTRL.PARAM_HOLD: the firmware writes a set over several bus cycles; no frame start in between
   // may take half of it.
   assign params_commit = frame_start && !ctrl_param_hold;

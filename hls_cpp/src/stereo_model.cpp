@@ -39,9 +39,10 @@ std::optional<std::string> EngineParams::check(int image_width, int image_height
         std::pair{&rm::kReliabilityMin, reliability_min}}) {
     if (auto problem = out_of_range(*field, value)) return problem;
   }
-  if (disp_max < disp_min + 2)
+  if (disp_max < disp_min + rm::kDispRangeMinGap)
     return "disparity range " + std::to_string(disp_min) + ".." + std::to_string(disp_max) +
-           " is too small: DISP_MAX must be at least DISP_MIN + 2";
+           " is too small: DISP_MAX must be at least DISP_MIN + " +
+           std::to_string(rm::kDispRangeMinGap);
   if (!is_supported_window(window))
     return "window " + std::to_string(window) + " is not supported (5, 7, 9 or 11)";
   if (image_width < window || image_height < window)

@@ -72,6 +72,8 @@ def dump_toml(data: dict) -> str:
         lines += ["", "[[register]]"] + _scalars(reg)
         for fld in reg.get("field", []):
             lines += ["[[register.field]]"] + _scalars(fld)
+    for con in data.get("constraint", []):
+        lines += ["", "[[constraint]]"] + _scalars(con)
     return "\n".join(lines) + "\n"
 
 
@@ -353,6 +355,20 @@ class ValidationTest(GeneratorTestCase):
         proc, _ = self.generate(self.data)
         self.assertEqual(proc.returncode, 0, proc.stderr)
 
+    def test_constraints(self):
+        self.assertTrue(self.data.get("constraint"), "the map has a constraint to test")
+        for key, value, message in (
+                ("low", "DISP_MINN", r"constraint DISP_RANGE: low 'DISP_MINN' is not a field"),
+                ("high", "STATUS_OVERFLOW", r"constraint DISP_RANGE: high 'STATUS_OVERFLOW' is "
+                                            r"not writable"),
+                ("min_gap", 300, r"constraint DISP_RANGE: min_gap 300 is out of range"),
+                ("name", "disp range", r"UPPER_SNAKE_CASE"),
+                ("unknown", 1, r"unknown")):
+            with self.subTest(key=key):
+                data = copy.deepcopy(self.data)
+                data["constraint"][0][key] = value
+                self.assertRejected(data, message)
+
     def test_only_rw_fields_are_shadowed(self):
         for reg_name, field_name, access in (("STATUS", "OVERFLOW", "ro"),
                                              ("CTRL", "SOFT_RESET", "w1p")):
@@ -555,6 +571,8 @@ class OutputsTest(GeneratorTestCase):
         for f in self.fields:
             for key in ("lsb", "width", "reset", "min", "max"):
                 expect[f"STEREO_{f['stem']}_{key.upper()}"] = f[key]
+        for c in self.data.get("constraint", []):
+            expect[f"STEREO_{c['name']}_MIN_GAP"] = c["min_gap"]
         proc = self.verilog_lint(expect)
         self.assertEqual(proc.returncode, 0, proc.stdout + proc.stderr)
         self.assertEqual(proc.stdout + proc.stderr, "")

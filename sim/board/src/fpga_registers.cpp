@@ -91,7 +91,7 @@ bool FpgaRegisters::frame_start() {
     const unsigned v = get(*f);
     ok = ok && v >= f->min && v <= f->max;
   }
-  ok = ok && get(rm::kDispMax) >= get(rm::kDispMin) + 2;
+  ok = ok && get(rm::kDispMax) >= get(rm::kDispMin) + rm::kDispRangeMinGap;
   if (!ok) {
     rejected_ = true;
     return true;
