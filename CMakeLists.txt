@@ -18,6 +18,11 @@ option(STEREOWALK_RTL "Build the Verilated RTL, its tests and the co-simulation"
 # The matching window is fixed at synthesis in the RTL; the model follows the same setting.
 set(STEREOWALK_WINDOW 7 CACHE STRING "Matching window side (odd, 5..11), fixed at synthesis")
 set_property(CACHE STEREOWALK_WINDOW PROPERTY STRINGS 5 7 9 11)
+# The engine's other synthesis parameters (the defaults are the paper's: 352x288, 64 units): the
+# RTL's, and the model engine's on the simulated board, which must look the same.
+set(STEREOWALK_ENGINE_WIDTH 352 CACHE STRING "Engine image width (RTL parameter Width)")
+set(STEREOWALK_ENGINE_HEIGHT 288 CACHE STRING "Engine image height (RTL parameter Height)")
+set(STEREOWALK_ENGINE_UNITS 64 CACHE STRING "Parallel matching units (RTL parameter NumUnits)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -15,6 +15,7 @@ extern FW_XDATA fw_counters_t fw_counters;
 /* fw_link.c: executes one decoded frame (any length up to LINK_ENCODED_MAX) and answers it. */
 void fw_link_init(void);
 void fw_link_handle(FW_XDATA uint8_t *packet, uint8_t length);
+void fw_link_poll(void); /* every main-loop pass: forgets a remembered answer past its window */
 
 /* fw_camera.c: sensor register access; each returns LINK_OK or a NACK code. */
 void fw_camera_init(void);

@@ -15,6 +15,14 @@ static FW_XDATA uint8_t encoded[LINK_ENCODED_MAX];
 static FW_XDATA uint8_t last_valid;
 static FW_XDATA uint8_t last_seq;
 static FW_XDATA uint16_t last_crc;
+static FW_XDATA uint16_t last_at; /* hal_millis() when it was answered */
+
+/* A retry comes within LINK_RETRY_WINDOW_MS; after that the memory is forgotten (from the main
+ * loop, so the 16-bit counter's wrap cannot bring it back), and a new host that happens to
+ * start with the same SEQ and request is executed. */
+void fw_link_poll(void) {
+  if (last_valid && (uint16_t)(hal_millis() - last_at) >= LINK_RETRY_WINDOW_MS) last_valid = 0;
+}
 
 void fw_link_init(void) {
   last_valid = 0;
@@ -125,12 +133,13 @@ static uint8_t cmd_param_commit(FW_XDATA const uint8_t *p, uint8_t n, FW_XDATA u
     if (p[i] == STEREO_REG_DISP_MIN) disp_min = p[i + 1u];
     if (p[i] == STEREO_REG_DISP_MAX) disp_max = p[i + 1u];
   }
-  if ((uint16_t)disp_max < (uint16_t)disp_min + 2u) return LINK_NACK_OUT_OF_RANGE;
-  /* No frame start takes a half-written set: hold, write, release. */
+  if ((uint16_t)disp_max < (uint16_t)disp_min + STEREO_DISP_RANGE_MIN_GAP) return LINK_NACK_OUT_OF_RANGE;
+  /* No frame start takes a half-written set: hold, write, then CTRL as it was (released,
+   * unless the host holds the parameters itself to stage more). */
   ctrl = (uint8_t)(hal_fpga_read(STEREO_REG_CTRL) & (uint8_t)~STEREO_CTRL_SOFT_RESET_MASK);
   hal_fpga_write(STEREO_REG_CTRL, (uint8_t)(ctrl | STEREO_CTRL_PARAM_HOLD_MASK));
   for (i = 0; i < n; i = (uint8_t)(i + 2u)) hal_fpga_write(p[i], p[i + 1u]);
-  hal_fpga_write(STEREO_REG_CTRL, (uint8_t)(ctrl & (uint8_t)~STEREO_CTRL_PARAM_HOLD_MASK));
+  hal_fpga_write(STEREO_REG_CTRL, ctrl);
   put_u16(out, frame_count());
   *out_length = 2;
   return LINK_OK;
@@ -232,23 +241,26 @@ void fw_link_handle(FW_XDATA uint8_t *packet, uint8_t length) {
     send_frame_nack(seq, cmd, LINK_NACK_BAD_CRC);
     return;
   }
+  if (packet[LINK_OFFSET_REQUEST_LEN] != (uint8_t)(n - LINK_REQUEST_MIN) ||
+      packet[LINK_OFFSET_REQUEST_LEN] > LINK_PAYLOAD_MAX) {
+    /* LEN does not match the frame: not the packet the host sent (a delimiter lost to noise
+     * can add a zero byte that the CRC does not see). Like BAD_CRC, not a request: not
+     * executed, not remembered, so the host's retry of it runs. */
+    send_frame_nack(seq, cmd, LINK_NACK_BAD_LENGTH);
+    return;
+  }
   if (last_valid && seq == last_seq && crc == last_crc) {
     ++fw_counters.retries; /* the host missed our answer: the same answer, nothing done again */
     send_packet(response, response_length);
     return;
   }
-  if (packet[LINK_OFFSET_REQUEST_LEN] != (uint8_t)(n - LINK_REQUEST_MIN) ||
-      packet[LINK_OFFSET_REQUEST_LEN] > LINK_PAYLOAD_MAX) {
-    status = LINK_NACK_BAD_LENGTH;
-    out_length = 0;
-  } else {
-    ++fw_counters.packets;
-    status = execute(cmd, packet + LINK_REQUEST_HEADER, packet[LINK_OFFSET_REQUEST_LEN],
-                     response + LINK_RESPONSE_HEADER, &out_length);
-  }
+  ++fw_counters.packets;
+  status = execute(cmd, packet + LINK_REQUEST_HEADER, packet[LINK_OFFSET_REQUEST_LEN],
+                   response + LINK_RESPONSE_HEADER, &out_length);
   response_length = seal(response, seq, cmd, status, out_length);
   last_valid = 1;
   last_seq = seq;
   last_crc = crc;
+  last_at = hal_millis();
   send_packet(response, response_length);
 }

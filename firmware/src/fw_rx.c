@@ -105,5 +105,6 @@ void fw_poll(void) {
     worked = 1;
   }
   fw_camera_poll();
+  fw_link_poll();
   if (!worked) hal_idle();
 }

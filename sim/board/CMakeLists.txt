@@ -15,6 +15,8 @@ target_link_libraries(stereowalk_board
   PUBLIC stereowalk_fpga_registers stereowalk_cosim_types stereowalk_camera stereowalk_link
          stereowalk_firmware_host
   PRIVATE stereowalk_video stereowalk_warnings)
+# The model engine's registers read what the RTL's would (WINDOW, NUM_UNITS).
+target_compile_definitions(stereowalk_board PRIVATE STEREOWALK_ENGINE_UNITS=${STEREOWALK_ENGINE_UNITS})
 if(STEREOWALK_RTL)
   target_link_libraries(stereowalk_board PRIVATE stereowalk_cosim)
   target_compile_definitions(stereowalk_board PRIVATE STEREOWALK_HAS_RTL=1)

@@ -29,9 +29,16 @@ std::string upper(std::string s) {
 // 0..max, decimal or 0x hex; nullopt otherwise.
 std::optional<long> parse_number(const std::string& s, long max) {
   try {
+    // Decimal, or hexadecimal after 0x (not C's octal: "010" is ten).
+    const bool hex = s.size() > 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X');
+    const std::string digits = hex ? s.substr(2) : s;
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [&](unsigned char c) {
+          return hex ? std::isxdigit(c) != 0 : std::isdigit(c) != 0;
+        }))
+      return std::nullopt;
     std::size_t used = 0;
-    const long v = std::stol(s, &used, 0);
-    if (used != s.size() || v < 0 || v > max) return std::nullopt;
+    const long v = std::stol(digits, &used, hex ? 16 : 10);
+    if (used != digits.size() || v < 0 || v > max) return std::nullopt;
     return v;
   } catch (const std::exception&) {
     return std::nullopt;

@@ -18,10 +18,7 @@ target_link_libraries(stereowalk_cosim_types INTERFACE stereowalk_hls stereowalk
 if(NOT STEREOWALK_RTL)
   return()
 endif()
-# The engine's synthesis parameters (the defaults are the paper's: 352x288, 64 units).
-set(STEREOWALK_ENGINE_WIDTH 352 CACHE STRING "Engine image width (RTL parameter Width)")
-set(STEREOWALK_ENGINE_HEIGHT 288 CACHE STRING "Engine image height (RTL parameter Height)")
-set(STEREOWALK_ENGINE_UNITS 64 CACHE STRING "Parallel matching units (RTL parameter NumUnits)")
+# The engine's synthesis parameters: STEREOWALK_ENGINE_WIDTH/HEIGHT/UNITS (top CMakeLists.txt).
 set(_engine_params -GWidth=${STEREOWALK_ENGINE_WIDTH} -GHeight=${STEREOWALK_ENGINE_HEIGHT}
     -GWindow=${STEREOWALK_WINDOW} -GNumUnits=${STEREOWALK_ENGINE_UNITS}
     "-GLutFile=\"${STEREOWALK_HW_TABLES_DIR}/stereo_rsqrt_lut.memh\"")

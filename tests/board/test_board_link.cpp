@@ -131,7 +131,7 @@ TEST_P(BoardLink, RegisterDumpMatchesTheRegisterModel) {
   const std::uint64_t seed = test_seed(63);
   board::Board b(quick_board(seed));
   link::LinkClient client(b);
-  board::FpgaRegisters model(7, 64);
+  board::FpgaRegisters model(board::engine_shape().window, board::engine_shape().num_units);
   std::mt19937_64 rng(seed);
   for (int i = 0; i < 12; ++i) {
     const auto address = static_cast<std::uint8_t>(rng() % rm::kRegisters.size());
@@ -178,8 +178,8 @@ TEST_P(BoardLink, GarbageOnTheLineChangesNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Fpga, BoardLink, ::testing::ValuesIn(fpga_kinds()),
-                         [](const auto& info) {
-                           return info.param == board::FpgaKind::kRtl ? "Rtl" : "Model";
+                         [](const auto& param_info) {
+                           return param_info.param == board::FpgaKind::kRtl ? "Rtl" : "Model";
                          });
 
 // The same exchanges on both boards: the same responses, byte for byte, the same register

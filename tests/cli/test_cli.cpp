@@ -226,6 +226,20 @@ TEST_F(CliTest, LinkOnTheModelBoard) {
   const CmdResult bad = run("link --engine model --script " + write_file("b.link", "frobnicate\n"));
   EXPECT_EQ(bad.status, 2) << bad.out;
   EXPECT_NE(bad.out.find("b.link:1:"), std::string::npos) << bad.out;
+  // Numbers are decimal (a leading zero is no octal) or 0x hexadecimal.
+  const CmdResult num = run("link --engine model --json --script " +
+                            write_file("n.link", "write SCRATCH 010\nwrite TEXTURE_MIN 0x1F\n"
+                                                 "write SCORE_MIN 08\n"));
+  ASSERT_EQ(num.status, 0) << num.out;
+  const auto n = nlohmann::json::parse(num.out.substr(0, num.out.find('\n')));
+  EXPECT_EQ(n["registers"]["fpga"]["SCRATCH"], 10);
+  EXPECT_EQ(n["registers"]["fpga"]["TEXTURE_MIN"], 31);
+  EXPECT_EQ(n["registers"]["fpga"]["SCORE_MIN"], 8);
+  for (const char* v : {"1e3", "0x", "-1", "0x1FF", "12a"}) {
+    const CmdResult refused = run("link --engine model --script " +
+                                  write_file("v.link", std::string("write SCRATCH ") + v + "\n"));
+    EXPECT_EQ(refused.status, 2) << v << "\n" << refused.out;
+  }
 }
 
 }  // namespace

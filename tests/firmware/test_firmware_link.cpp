@@ -914,7 +914,9 @@ TEST_F(FirmwareLink, RetryAfterABadFrameIsStillARetry) {
   const Bytes x = request(7, LINK_CMD_BLOCK_WRITE, {STEREO_REG_SCRATCH, 0x11});
   Bytes corrupted = x;
   corrupted.back() ^= 0x40;
-  const Bytes noise[] = {encode_frame(corrupted), Bytes{0x02, 0x07, 0x00}};  // BAD_CRC, short
+  // BAD_CRC; too short; LEN not the frame's (with a valid CRC, as noise on a delimiter can make)
+  const Bytes wrong_len = request_with_len(7, LINK_CMD_BLOCK_WRITE, 3, {STEREO_REG_SCRATCH, 0x11});
+  const Bytes noise[] = {encode_frame(corrupted), Bytes{0x02, 0x07, 0x00}, encode_frame(wrong_len)};
   for (const Bytes& bad : noise) {
     feed(encode_frame(x));
     const auto first = responses();
@@ -938,6 +940,37 @@ TEST_F(FirmwareLink, RetryAfterABadFrameIsStillARetry) {
     // The next request is new.
     EXPECT_EQ(transact(LINK_CMD_PING).status, LINK_OK);
   }
+}
+
+// The retry memory lasts LINK_RETRY_WINDOW_MS: the same request later (a new host that starts
+// with the same SEQ) is executed again.
+TEST_F(FirmwareLink, RetryMemoryExpires) {
+  const Bytes x = request(9, LINK_CMD_BLOCK_WRITE, {STEREO_REG_SCRATCH, 0x31});
+  feed(encode_frame(x));
+  ASSERT_EQ(responses().size(), 1u);
+  board.fpga.write(STEREO_REG_SCRATCH, 0x22);
+  board.now += LINK_RETRY_WINDOW_MS - 1;
+  feed(encode_frame(x));
+  ASSERT_EQ(responses().size(), 1u);
+  EXPECT_EQ(board.fpga.peek(STEREO_REG_SCRATCH), 0x22) << "a retry inside the window ran";
+  board.now += 1;
+  feed({0x00});  // a pass of the main loop after the window
+  feed(encode_frame(x));
+  ASSERT_EQ(responses().size(), 1u);
+  EXPECT_EQ(board.fpga.peek(STEREO_REG_SCRATCH), 0x31) << "the request after the window did not run";
+  EXPECT_EQ(fw.counters().retries, 1);
+}
+
+// A host that holds the parameters itself (CTRL.PARAM_HOLD by REG_WRITE) to stage a larger
+// update keeps the hold through a PARAM_COMMIT.
+TEST_F(FirmwareLink, ParamCommitKeepsTheHostsHold) {
+  ASSERT_EQ(status_of(LINK_CMD_REG_WRITE,
+                      {STEREO_REG_CTRL, STEREO_CTRL_ENABLE_MASK | STEREO_CTRL_PARAM_HOLD_MASK}),
+            LINK_OK);
+  ASSERT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_DISP_MAX, 30}), LINK_OK);
+  EXPECT_EQ(board.fpga.peek(STEREO_REG_CTRL), STEREO_CTRL_ENABLE_MASK | STEREO_CTRL_PARAM_HOLD_MASK);
+  ASSERT_TRUE(board.fpga.frame_start());
+  EXPECT_EQ(board.fpga.active_params().disp_max, STEREO_DISP_MAX_RESET) << "taken under the hold";
 }
 
 TEST_F(FirmwareLink, CameraWriteRetryIsNotSentToTheSensorAgain) {

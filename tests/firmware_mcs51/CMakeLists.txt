@@ -2,6 +2,14 @@
 # recorded request stream in the s51 simulator against the host build's (s51_replay.py).
 # requests.hex is gen_requests.py's output (python3 gen_requests.py > requests.hex).
 
+# requests.hex must be what gen_requests.py makes of the protocol header and the register maps
+# today. On failure: python3 tests/firmware_mcs51/gen_requests.py > tests/firmware_mcs51/requests.hex
+add_test(NAME firmware.mcs51_requests_up_to_date
+         COMMAND ${Python3_EXECUTABLE} -c
+                 "import subprocess,sys; a=subprocess.run([sys.executable,sys.argv[1]],capture_output=True,check=True).stdout; b=open(sys.argv[2],'rb').read(); sys.exit(0 if a==b else 'requests.hex is stale: regenerate it with gen_requests.py')"
+                 ${CMAKE_CURRENT_SOURCE_DIR}/gen_requests.py ${CMAKE_CURRENT_SOURCE_DIR}/requests.hex)
+set_tests_properties(firmware.mcs51_requests_up_to_date PROPERTIES LABELS firmware)
+
 add_executable(firmware_mcs51_host_replay host_replay.cpp)
 target_link_libraries(firmware_mcs51_host_replay PRIVATE stereowalk_firmware_host
   stereowalk_regmap stereowalk_test_warnings)

@@ -9,15 +9,34 @@ sends a line, waits for the answer, then sends the next, as the host's link clie
 The CRC and COBS here are written from link_protocol.h's description, independently of
 firmware/src, so the stream also checks those.
 """
+import os
+import re
 import sys
+import tomllib
 
-# link_protocol.h
-PING, VERSION, REG_READ, REG_WRITE, BLOCK_READ, BLOCK_WRITE = 0x01, 0x02, 0x10, 0x11, 0x12, 0x13
-CAM_READ, CAM_WRITE, PARAM_COMMIT, STATUS = 0x20, 0x21, 0x30, 0x40
-# stereo_regs.toml / camera_regs.toml
-ID, CTRL, DISP_MIN, DISP_MAX, TEXTURE_MIN, SCORE_MIN, OUTPUT_MODE, SCRATCH = (
-    0x00, 0x02, 0x04, 0x05, 0x06, 0x07, 0x0A, 0x0F)
-CAM_CHIP_ID, CAM_CTRL, CAM_GAIN, CAM_MEAN_LUMA = 0x00, 0x02, 0x03, 0x08
+# The command codes from link_protocol.h and the register addresses from regmap/ (their single
+# sources); the CRC and COBS below are written independently on purpose.
+_ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+with open(os.path.join(_ROOT, "firmware/include/stereowalk/link/link_protocol.h")) as _h:
+    _CMD = {m[1]: int(m[2], 16) for m in re.finditer(r"#define LINK_CMD_(\w+) 0x([0-9A-Fa-f]+)u",
+                                                      _h.read())}
+PING, VERSION, REG_READ, REG_WRITE = _CMD["PING"], _CMD["VERSION"], _CMD["REG_READ"], _CMD["REG_WRITE"]
+BLOCK_READ, BLOCK_WRITE = _CMD["BLOCK_READ"], _CMD["BLOCK_WRITE"]
+CAM_READ, CAM_WRITE, PARAM_COMMIT, STATUS = (_CMD["CAM_READ"], _CMD["CAM_WRITE"],
+                                             _CMD["PARAM_COMMIT"], _CMD["STATUS"])
+
+
+def _addresses(toml):
+    with open(os.path.join(_ROOT, "regmap", toml), "rb") as f:
+        return {r["name"]: r["address"] for r in tomllib.load(f)["register"]}
+
+
+_ENGINE, _CAMERA = _addresses("stereo_regs.toml"), _addresses("camera_regs.toml")
+ID, CTRL, DISP_MIN, DISP_MAX = _ENGINE["ID"], _ENGINE["CTRL"], _ENGINE["DISP_MIN"], _ENGINE["DISP_MAX"]
+TEXTURE_MIN, SCORE_MIN = _ENGINE["TEXTURE_MIN"], _ENGINE["SCORE_MIN"]
+OUTPUT_MODE, SCRATCH = _ENGINE["OUTPUT_MODE"], _ENGINE["SCRATCH"]
+CAM_CHIP_ID, CAM_CTRL, CAM_GAIN, CAM_MEAN_LUMA = (_CAMERA["CHIP_ID"], _CAMERA["CTRL"],
+                                                  _CAMERA["GAIN"], _CAMERA["MEAN_LUMA"])
 
 
 def crc16(data):

@@ -38,6 +38,7 @@ class FaultyLine final : public link::ByteStream {
       if (frame.size() > 1) {  // a request (not the client's leading delimiter)
         ++requests_seen;
         if (corrupt_request && corrupt_request(requests_seen)) frame[frame.size() / 2] ^= 0x10;
+        if (rewrite_request) frame = rewrite_request(requests_seen, frame);
       }
       for (const std::uint8_t x : frame) {
         fw_.uart_rx(x, false);
@@ -78,6 +79,7 @@ class FaultyLine final : public link::ByteStream {
 
   std::function<bool(int)> corrupt_request;  // by request number, from 1
   std::function<bool(int)> drop_response;    // by response number, from 1
+  std::function<Bytes(int, const Bytes&)> rewrite_request;  // (number, encoded frame)
   const Bytes* inject_before = nullptr;      // a frame put on the line before every response
   int requests_seen = 0;
   int responses_sent = 0;
@@ -152,6 +154,26 @@ TEST(LinkClient, CorruptedRequestIsRetried) {
   EXPECT_EQ(board.fpga.peek(rm::kScratch.address), 0x42);
   EXPECT_EQ(client.counters().retries, 1);
   EXPECT_EQ(line.firmware().counters().crc_errors + line.firmware().counters().framing_errors, 1);
+}
+
+// A request whose LEN arrives wrong with a valid CRC (a delimiter lost to noise can do that)
+// gets BAD_LENGTH, which the firmware does not remember: the client's retry (same SEQ) runs.
+TEST(LinkClient, DamagedLengthIsRetried) {
+  TestBoard board;
+  FaultyLine line(board);
+  line.rewrite_request = [](int n, const Bytes& frame) {
+    if (n != 1) return frame;
+    Bytes packet(frame.begin(), frame.end() - 1);
+    packet.resize(link_cobs_decode(packet.data(), static_cast<std::uint8_t>(packet.size())));
+    packet.resize(packet.size() - LINK_CRC_BYTES);
+    packet[LINK_OFFSET_REQUEST_LEN] = static_cast<std::uint8_t>(packet[LINK_OFFSET_REQUEST_LEN] + 1);
+    return stereowalk::fwtest::encode_frame(stereowalk::fwtest::with_crc(packet));
+  };
+  link::LinkClient client(line);
+  client.write_register(rm::kScratch.address, 0x5C);
+  EXPECT_EQ(board.fpga.peek(rm::kScratch.address), 0x5C);
+  EXPECT_EQ(client.counters().retries, 1);
+  EXPECT_EQ(line.firmware().counters().packets, 1);
 }
 
 // A camera restarting after SOFT_RESET answers BUSY; the client waits and asks again with a

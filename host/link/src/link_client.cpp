@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <random>
 
 #include "stereowalk/link/link_protocol.h"
 
@@ -73,11 +74,14 @@ std::vector<std::uint8_t> encode_request(std::uint8_t seq, std::uint8_t cmd,
 }
 
 LinkClient::LinkClient(ByteStream& stream, ClientOptions options)
-    : stream_(stream), options_(options) {}
+    : stream_(stream), options_(options),
+      // Not 1 every time: a new client whose first request equals the last one of the client
+      // before, within the firmware's retry window, would be taken for its retry.
+      next_seq_(options.first_seq ? *options.first_seq
+                                  : static_cast<std::uint8_t>(std::random_device{}())) {}
 
 bool LinkClient::next_frame(std::vector<std::uint8_t>& frame, bool& decoded,
-                            std::chrono::microseconds timeout) {
-  const std::chrono::microseconds deadline = stream_.now() + timeout;
+                            std::chrono::microseconds deadline) {
   for (;;) {
     auto end = std::find(rx_.begin(), rx_.end(), LINK_FRAME_DELIMITER);
     while (end == rx_.begin() && !rx_.empty()) {  // idle delimiters
@@ -119,7 +123,9 @@ Response LinkClient::transact(std::uint8_t cmd, std::span<const std::uint8_t> pa
     bool decoded = false;
     bool answered = false;
     Response r;
-    while (next_frame(frame, decoded, options_.timeout)) {
+    // One deadline for the attempt: stray frames on the line do not extend it.
+    const std::chrono::microseconds deadline = stream_.now() + options_.timeout;
+    while (next_frame(frame, decoded, deadline)) {
       if (!decoded || frame.size() < LINK_RESPONSE_HEADER + LINK_CRC_BYTES ||
           link_crc16(frame.data(), static_cast<std::uint8_t>(frame.size())) != 0 ||
           frame[LINK_OFFSET_SEQ] != seq ||
@@ -142,7 +148,10 @@ Response LinkClient::transact(std::uint8_t cmd, std::span<const std::uint8_t> pa
                           std::to_string(attempt + 1) + " attempts");
       continue;  // same SEQ: if the firmware executed it, it answers again
     }
-    if ((r.status == LINK_NACK_BAD_CRC || r.status == LINK_NACK_BUSY) &&
+    // BAD_CRC and BAD_LENGTH: the request arrived damaged (the firmware did not remember it),
+    // the same SEQ again; BUSY: later, with a new SEQ.
+    if ((r.status == LINK_NACK_BAD_CRC || r.status == LINK_NACK_BAD_LENGTH ||
+         r.status == LINK_NACK_BUSY) &&
         attempt < options_.retries) {
       if (r.status == LINK_NACK_BUSY) {
         // The firmware remembers the BUSY answer for this SEQ: a new SEQ, after a wait.
@@ -242,7 +251,8 @@ std::vector<LinkClient::RawReply> LinkClient::send_raw(std::span<const std::uint
   std::vector<RawReply> replies;
   std::vector<std::uint8_t> frame;
   bool decoded = false;
-  while (next_frame(frame, decoded, wait)) {
+  const std::chrono::microseconds deadline = stream_.now() + wait;
+  while (next_frame(frame, decoded, deadline)) {
     RawReply r;
     r.decoded = decoded;
     r.crc_ok = decoded && frame.size() >= LINK_CRC_BYTES + 1 &&

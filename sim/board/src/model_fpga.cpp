@@ -122,7 +122,7 @@ class ModelFpga final : public Fpga {
   }
 
   cosim::CosimOptions options_;
-  FpgaRegisters registers_{hls::kDefaultWindow, 64};
+  FpgaRegisters registers_{engine_shape().window, engine_shape().num_units};
   std::uint64_t cycle_ = 0;
   std::deque<BusCycle> bus_;
   int bus_clock_ = 0;
@@ -139,6 +139,8 @@ class ModelFpga final : public Fpga {
 };
 
 }  // namespace
+
+EngineShape engine_shape() { return {hls::kDefaultWindow, STEREOWALK_ENGINE_UNITS}; }
 
 std::unique_ptr<Fpga> make_model_fpga(const cosim::CosimOptions& options) {
   return std::make_unique<ModelFpga>(options);

@@ -11,8 +11,10 @@
  * CRC: CRC-16/CCITT-FALSE (polynomial 0x1021, initial 0xFFFF, not reflected, no final XOR)
  * over every byte before it, sent most significant byte first (so the CRC of a whole packet,
  * CRC included, is 0). STATUS is LINK_OK for an ACK, else the NACK code; a NACK has LEN 0.
- * SEQ: the host's choice, echoed. A request with the SEQ and CRC of the previous one is a
- * retry: the firmware sends its previous response again and does not execute it twice.
+ * SEQ: the host's choice, echoed. A request with the SEQ and CRC of the previous one, within
+ * LINK_RETRY_WINDOW_MS of its answer, is a retry: the firmware sends its previous response
+ * again and does not execute it twice. Frames that are no request (fewer than 5 bytes, a bad
+ * CRC, LEN not the frame's) get a NACK that is not remembered.
  */
 #ifndef STEREOWALK_LINK_PROTOCOL_H
 #define STEREOWALK_LINK_PROTOCOL_H
@@ -38,6 +40,9 @@ extern "C" {
 
 #define LINK_RESPONSE_FLAG 0x80u /* CMD of a response: the request's CMD | 0x80 */
 
+/* How long the firmware remembers its last answer for a retry (the host retries sooner). */
+#define LINK_RETRY_WINDOW_MS 250u
+
 /* Commands (CMD of a request) and their payloads: request -> ACK payload. */
 #define LINK_CMD_PING 0x01u         /* any bytes -> the same bytes */
 #define LINK_CMD_VERSION 0x02u      /* - -> LINK_PROTOCOL_VERSION, firmware major, minor,
@@ -61,12 +66,15 @@ extern "C" {
 /* STATUS of a response. */
 #define LINK_OK 0x00u
 #define LINK_NACK_BAD_CRC 0x01u          /* the CRC does not match */
-#define LINK_NACK_BAD_LENGTH 0x02u       /* LEN does not match the packet or the command */
+#define LINK_NACK_BAD_LENGTH 0x02u       /* a frame of fewer than 5 bytes or LEN not the
+                                            frame's (not remembered), or a payload size the
+                                            command does not take */
 #define LINK_NACK_UNKNOWN_COMMAND 0x03u
 #define LINK_NACK_BAD_ADDRESS 0x04u      /* no such register or sensor, or not a parameter */
 #define LINK_NACK_READ_ONLY 0x05u
 #define LINK_NACK_OUT_OF_RANGE 0x06u     /* a value outside the register map's range */
-#define LINK_NACK_BUSY 0x07u             /* the sensor is restarting (1 ms after SOFT_RESET) */
+#define LINK_NACK_BUSY 0x07u             /* the sensor is restarting (2 ms after a SOFT_RESET
+                                            write; it needs 1 ms) */
 #define LINK_NACK_DEVICE 0x08u           /* the sensor did not acknowledge on its SCCB bus */
 
 /* Byte offsets in a decoded packet. */

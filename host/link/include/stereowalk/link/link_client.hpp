@@ -7,12 +7,14 @@
 //   link.commit({{STEREO_REG_DISP_MIN, 4}, {STEREO_REG_DISP_MAX, 40}});   // one atomic set
 //   link.write_camera(0, CAMERA_REG_GAIN, 32);
 //
-// A retry after a timeout or a corrupted request reuses the sequence number, so the firmware
-// answers it again without executing it twice; BUSY is retried with a new one after a wait.
+// A retry after a timeout or a damaged request (BAD_CRC, BAD_LENGTH) reuses the sequence
+// number, so the firmware answers it again without executing it twice; BUSY is retried with a
+// new one after a wait. After the last retry: LinkTimeout, or the last NACK.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -27,6 +29,7 @@ struct ClientOptions {
   std::chrono::microseconds timeout{20000};    // for a response (115200 baud: ~3.5 ms a packet)
   int retries = 3;                             // after a timeout, a bad CRC or BUSY
   std::chrono::microseconds busy_wait{1500};   // before retrying a BUSY request
+  std::optional<std::uint8_t> first_seq;       // default: random
 };
 
 struct Response {
@@ -110,15 +113,15 @@ class LinkClient {
   const ClientCounters& counters() const { return counters_; }
 
  private:
-  // The next complete frame (up to a delimiter) within `timeout`, COBS-decoded; false on
-  // timeout.
+  // The next complete frame (up to a delimiter) before `deadline` (the stream's clock),
+  // COBS-decoded; false when the deadline passed.
   bool next_frame(std::vector<std::uint8_t>& frame, bool& decoded,
-                  std::chrono::microseconds timeout);
+                  std::chrono::microseconds deadline);
   Response expect_ok(std::uint8_t cmd, std::span<const std::uint8_t> payload);
 
   ByteStream& stream_;
   ClientOptions options_;
-  std::uint8_t next_seq_ = 1;
+  std::uint8_t next_seq_;
   std::vector<std::uint8_t> rx_;  // bytes after the last delimiter
   ClientCounters counters_;
 };

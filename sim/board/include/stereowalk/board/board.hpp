@@ -10,7 +10,7 @@
 //   link::LinkClient link(board);                  // the host, over the simulated UART
 //   board.start_frames(4, [&](int k) { return scene_pair(k); });
 //   link.commit({{STEREO_REG_DISP_MAX, 40}});      // while frames run
-//   cosim::CosimReport r = board.finish_frames();  // every frame checked against the model
+//   cosim::CosimReport r = board.finish_frames();  // RTL: every frame checked against the model
 #pragma once
 
 #include <array>
@@ -70,7 +70,9 @@ class Board final : public link::ByteStream {
   void start_frames(int n, std::function<cosim::FramePair(int)> scene);
   void run_for(std::chrono::microseconds t);
   void run_until_frames_started(int n);  // frames whose first pixel the FPGA has taken
-  cosim::CosimReport finish_frames();    // the rest of the frames, checked against the model
+  cosim::CosimReport finish_frames();    // the rest of the frames; with the RTL each
+                                         // checked against the model (the model engine's
+                                         // frames are the model's: nothing to check)
   const std::vector<cosim::FramePair>& captured() const { return captured_; }
 
   camera::CameraSensor& camera(int index);

@@ -35,6 +35,14 @@ class Fpga {
 // strobe 8, hold 1).
 inline constexpr int kBusCycleClocks = 12;
 
+// The engine's synthesis parameters, as the WINDOW and NUM_UNITS registers report them (CMake
+// STEREOWALK_WINDOW, STEREOWALK_ENGINE_UNITS): the RTL's and the model engine's alike.
+struct EngineShape {
+  int window = 0;
+  int num_units = 0;
+};
+EngineShape engine_shape();
+
 std::unique_ptr<Fpga> make_model_fpga(const cosim::CosimOptions& options);
 bool rtl_available();
 // Throws std::logic_error when the build has no RTL.
