@@ -7,5 +7,5 @@ add_library(stereowalk_scene
   src/renderer.cpp
   src/scenes.cpp)
 target_include_directories(stereowalk_scene PUBLIC include)
-target_link_libraries(stereowalk_scene PUBLIC Eigen3::Eigen stereowalk_io opencv_core
+target_link_libraries(stereowalk_scene PUBLIC Eigen3::Eigen stereowalk_io stereowalk_geometry opencv_core
   PRIVATE Threads::Threads stereowalk_warnings)

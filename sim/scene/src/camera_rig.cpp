@@ -1,8 +1,6 @@
 #include "stereowalk/scene/camera_rig.hpp"
 
-#include <opencv2/core.hpp>
 
-#include "stereowalk/io/io_error.hpp"
 
 namespace stereowalk::scene {
 
@@ -54,19 +52,23 @@ double depth_from_disparity(const CameraRig& rig, double disparity) {
   return rig.fx * rig.baseline / disparity;
 }
 
+geometry::StereoCamera stereo_camera(const CameraRig& rig, double head_height, double pitch_rad) {
+  geometry::StereoCamera c;
+  c.image_width = rig.width;
+  c.image_height = rig.height;
+  c.fx = rig.fx;
+  c.fy = rig.fy;
+  c.cx = rig.cx;
+  c.cy = rig.cy;
+  c.baseline = rig.baseline;
+  c.camera_height = head_height;
+  c.camera_pitch = pitch_rad;
+  return c;
+}
+
 void write_camera_yaml(const std::filesystem::path& path, const CameraRig& rig,
                        double head_height, double pitch_rad) {
-  try {
-    cv::FileStorage fs(path.string(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened()) throw io::IoError(path, "cannot open for writing");
-    fs << "image_width" << rig.width << "image_height" << rig.height;
-    fs << "fx" << rig.fx << "fy" << rig.fy << "cx" << rig.cx << "cy" << rig.cy;
-    fs << "baseline" << rig.baseline;
-    fs << "camera_height" << head_height << "camera_pitch" << pitch_rad;
-    fs.release();
-  } catch (const cv::Exception& e) {
-    throw io::IoError(path, std::string("cannot write camera YAML: ") + e.what());
-  }
+  geometry::write_camera_yaml(path, stereo_camera(rig, head_height, pitch_rad));
 }
 
 }  // namespace stereowalk::scene

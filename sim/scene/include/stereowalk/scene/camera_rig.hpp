@@ -13,6 +13,8 @@
 
 #include <Eigen/Geometry>
 
+#include "stereowalk/geometry/stereo_camera.hpp"
+
 namespace stereowalk::scene {
 
 struct CameraRig {
@@ -48,9 +50,12 @@ Eigen::Vector3d world_point(const CameraRig& rig, double u, double v, double dep
 double disparity_from_depth(const CameraRig& rig, double depth);  // fx * baseline / depth
 double depth_from_disparity(const CameraRig& rig, double disparity);
 
-// Writes the calibration the host needs, as cv::FileStorage YAML with the keys image_width,
-// image_height, fx, fy, cx, cy, baseline (m), camera_height (m), camera_pitch (rad, positive
-// looks down). Throws io::IoError when the file cannot be written.
+// The calibration the host knows (host/geometry), with the head's height and pitch as priors.
+geometry::StereoCamera stereo_camera(const CameraRig& rig, double head_height, double pitch_rad);
+
+// Writes it as the host reads it (geometry::write_camera_yaml: cv::FileStorage YAML with
+// image_width, image_height, fx, fy, cx, cy, baseline (m), camera_height (m), camera_pitch
+// (rad, positive looks down)). Throws io::IoError when the file cannot be written.
 void write_camera_yaml(const std::filesystem::path& path, const CameraRig& rig,
                        double head_height, double pitch_rad);
 

@@ -1,0 +1,58 @@
+// The rectified stereo camera as the host knows it: intrinsics shared by both cameras, the
+// baseline, and optionally the prior of the camera's height above the floor and its pitch.
+// Read and written as OpenCV FileStorage YAML (camera.yaml, as `stereowalk render` writes it).
+// Disparity to 3D points in the left camera's optical frame (x right, y down, z forward).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stereowalk/hls/stereo_model.hpp"
+
+namespace stereowalk::geometry {
+
+struct StereoCamera {
+  int image_width = 352;
+  int image_height = 288;
+  double fx = 200, fy = 200, cx = 175.5, cy = 143.5;  // pixels
+  double baseline = 0.05;                             // metres, left to right camera centre
+  std::optional<double> camera_height;  // metres above the floor (prior)
+  std::optional<double> camera_pitch;   // radians, positive looking down (prior)
+
+  // A problem with the values (sizes, focal lengths, baseline not positive and finite, the
+  // principal point outside the image), or nullopt.
+  std::optional<std::string> check() const;
+
+  // z = fx * baseline / disparity (disparity in pixels, > 0).
+  double depth(double disparity) const { return fx * baseline / disparity; }
+  // The point seen at pixel (u, v) with this disparity, in the left camera's frame.
+  Eigen::Vector3d back_project(double u, double v, double disparity) const;
+};
+
+// Throws io::IoError naming the file and the problem: unreadable, not FileStorage YAML, a key
+// missing or not a number, a value StereoCamera::check refuses.
+StereoCamera read_camera_yaml(const std::filesystem::path& path);
+// Throws io::IoError when the file cannot be written (callers that need all-or-nothing output
+// write through io::OutputSet).
+void write_camera_yaml(const std::filesystem::path& path, const StereoCamera& camera);
+
+// One reconstructed point.
+struct CameraPoint {
+  Eigen::Vector3f position;  // metres, left camera frame
+  std::uint8_t reliability = 0;
+  std::uint16_t u = 0, v = 0;  // pixel
+};
+
+// Every pixel flagged VALID with reliability >= min_reliability and a positive disparity
+// (1/16 px, as the engine sends it), in raster order. Throws std::invalid_argument when the
+// frame's size is not the camera's.
+std::vector<CameraPoint> disparity_to_points(const hls::DisparityFrame& frame,
+                                             const StereoCamera& camera,
+                                             std::uint8_t min_reliability = 0);
+
+}  // namespace stereowalk::geometry
