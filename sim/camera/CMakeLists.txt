@@ -4,4 +4,4 @@
 add_library(stereowalk_camera src/camera_sensor.cpp)
 target_include_directories(stereowalk_camera PUBLIC include)
 target_link_libraries(stereowalk_camera PUBLIC stereowalk_hls stereowalk_regmap
-  PRIVATE stereowalk_warnings)
+  PRIVATE stereowalk_scene stereowalk_warnings)

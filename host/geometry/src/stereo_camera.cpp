@@ -1,6 +1,7 @@
 #include "stereowalk/geometry/stereo_camera.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
@@ -21,7 +22,8 @@ std::optional<std::string> StereoCamera::check() const {
     return "principal point (" + std::to_string(cx) + ", " + std::to_string(cy) +
            ") is outside the image";
   if (camera_height && !positive(*camera_height)) return "camera_height must be positive (metres)";
-  if (camera_pitch && !(std::isfinite(*camera_pitch) && std::abs(*camera_pitch) < 1.5708))
+  if (camera_pitch &&
+      !(std::isfinite(*camera_pitch) && std::abs(*camera_pitch) < std::numbers::pi / 2))
     return "camera_pitch must be within +-pi/2 (radians)";
   return std::nullopt;
 }
@@ -57,6 +59,9 @@ int integer(const cv::FileStorage& fs, const std::filesystem::path& path, const 
 
 StereoCamera read_camera_yaml(const std::filesystem::path& path) {
   StereoCamera c;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))  // before OpenCV, which would log its own error
+    throw io::IoError(path, "no such file");
   try {
     cv::FileStorage fs(path.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) throw io::IoError(path, "cannot be read as a camera file (YAML)");

@@ -35,7 +35,6 @@ class ModelFpga final : public Fpga {
     if (frames_left_ > 0) throw std::logic_error("model FPGA: the camera is still sending");
     source_ = std::move(source);
     frames_left_ = frames;
-    frames_sent_ = frames;
     started_ = 0;
     next_input_ = 0;
     report_ = cosim::CosimReport{};
@@ -128,7 +127,7 @@ class ModelFpga final : public Fpga {
   int bus_clock_ = 0;
   std::deque<std::uint8_t> reads_;
   cosim::FrameSource source_;
-  int frames_left_ = 0, frames_sent_ = 0, started_ = 0, next_input_ = 0;
+  int frames_left_ = 0, started_ = 0, next_input_ = 0;
   long wait_ = 0;
   bool in_frame_ = false, enabled_ = false;
   cosim::FramePair current_;

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "counter_noise.hpp"
+#include "stereowalk/scene/noise.hpp"
 
 namespace stereowalk::camera {
 
@@ -175,7 +175,7 @@ Plane<std::uint8_t> CameraSensor::capture(const Plane<std::uint8_t>& scene_luma)
     output_of_level[level] = static_cast<double>(level) * output_per_luma;
   const double noise_sigma = options_.read_noise * (gain / kUnityGain);
   const std::uint64_t frame_seed =
-      noise::hash(options_.seed, static_cast<std::int64_t>(frame_count_), 0x63616d);
+      scene::noise::hash(options_.seed, static_cast<std::int64_t>(frame_count_), 0x63616d);
 
   const int width = scene_luma.width();
   const int height = scene_luma.height();
@@ -187,7 +187,7 @@ Plane<std::uint8_t> CameraSensor::capture(const Plane<std::uint8_t>& scene_luma)
     std::uint8_t* out_row = out.row(y);
     for (int x = 0; x < width; ++x) {
       double value = output_of_level[in_row[x]];
-      if (noise_sigma > 0.0) value += noise_sigma * noise::gaussian(frame_seed, x, y);
+      if (noise_sigma > 0.0) value += noise_sigma * scene::noise::gaussian(frame_seed, x, y);
       out_row[x] = to_level(value);
       scene_sum += in_row[x];
       output_sum += out_row[x];

@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "noise.hpp"
+#include "stereowalk/scene/noise.hpp"
 
 namespace stereowalk::scene {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "noise.hpp"
+#include "stereowalk/scene/noise.hpp"
 
 namespace stereowalk::scene {
 

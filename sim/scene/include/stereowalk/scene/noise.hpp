@@ -1,6 +1,7 @@
-// Counter-based randomness for the renderer: every random value is a pure function of a seed
-// and integer coordinates, so textures and sensor noise are reproducible and independent of
-// evaluation order and thread count. (std:: distributions are not specified bit for bit.)
+// Counter-based randomness for the simulated world (the renderer's textures and noise, the
+// camera sensor model's read noise): every random value is a pure function of a seed and
+// integer coordinates, so images are reproducible and independent of evaluation order and
+// thread count. (std:: distributions are not specified bit for bit.)
 #pragma once
 
 #include <cmath>
