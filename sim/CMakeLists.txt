@@ -1,4 +1,5 @@
 add_subdirectory(scene)
+add_subdirectory(robot)
 add_subdirectory(eval)
 add_subdirectory(board)
 add_subdirectory(camera)

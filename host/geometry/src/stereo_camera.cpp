@@ -97,14 +97,23 @@ void write_camera_yaml(const std::filesystem::path& path, const StereoCamera& c)
   }
 }
 
+namespace {
+
+void check_size(const char* what, int w, int h, const StereoCamera& camera) {
+  if (w != camera.image_width || h != camera.image_height)
+    throw std::invalid_argument(std::string(what) + " of " + std::to_string(w) + "x" +
+                                std::to_string(h) + " for a camera of " +
+                                std::to_string(camera.image_width) + "x" +
+                                std::to_string(camera.image_height));
+}
+
+}  // namespace
+
 std::vector<CameraPoint> disparity_to_points(const hls::DisparityFrame& frame,
                                              const StereoCamera& camera,
                                              std::uint8_t min_reliability) {
   const int w = frame.disparity16.width(), h = frame.disparity16.height();
-  if (w != camera.image_width || h != camera.image_height)
-    throw std::invalid_argument("disparity of " + std::to_string(w) + "x" + std::to_string(h) +
-                                " for a camera of " + std::to_string(camera.image_width) + "x" +
-                                std::to_string(camera.image_height));
+  check_size("disparity", w, h, camera);
   std::vector<CameraPoint> points;
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
@@ -113,6 +122,27 @@ std::vector<CameraPoint> disparity_to_points(const hls::DisparityFrame& frame,
       if ((frame.flags.at(u, v) & hls::kFlagValid) == 0 || d16 == 0 || rel < min_reliability)
         continue;
       const Eigen::Vector3d p = camera.back_project(u, v, d16 / 16.0);
+      points.push_back({p.cast<float>(), rel, static_cast<std::uint16_t>(u),
+                        static_cast<std::uint16_t>(v)});
+    }
+  return points;
+}
+
+std::vector<CameraPoint> disparity_to_points(const Plane<float>& disparity,
+                                             const Plane<std::uint8_t>* reliability,
+                                             const StereoCamera& camera,
+                                             std::uint8_t min_reliability) {
+  const int w = disparity.width(), h = disparity.height();
+  check_size("disparity", w, h, camera);
+  if (reliability != nullptr)
+    check_size("reliability", reliability->width(), reliability->height(), camera);
+  std::vector<CameraPoint> points;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float d = disparity.at(u, v);
+      const std::uint8_t rel = reliability != nullptr ? reliability->at(u, v) : 255;
+      if (!(std::isfinite(d) && d > 0) || rel < min_reliability) continue;
+      const Eigen::Vector3d p = camera.back_project(u, v, d);
       points.push_back({p.cast<float>(), rel, static_cast<std::uint16_t>(u),
                         static_cast<std::uint16_t>(v)});
     }

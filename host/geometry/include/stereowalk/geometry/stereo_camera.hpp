@@ -55,4 +55,12 @@ std::vector<CameraPoint> disparity_to_points(const hls::DisparityFrame& frame,
                                              const StereoCamera& camera,
                                              std::uint8_t min_reliability = 0);
 
+// The same from a disparity image in pixels, as `stereowalk match` writes disparity.pfm (a pixel
+// without disparity is +inf, NaN or <= 0), and a reliability image of the same size (nullptr:
+// every pixel 255). Throws std::invalid_argument when a size is not the camera's.
+std::vector<CameraPoint> disparity_to_points(const Plane<float>& disparity,
+                                             const Plane<std::uint8_t>* reliability,
+                                             const StereoCamera& camera,
+                                             std::uint8_t min_reliability = 0);
+
 }  // namespace stereowalk::geometry
