@@ -2,3 +2,15 @@
 add_executable(bench_stereo bench_stereo.cpp)
 target_link_libraries(bench_stereo PRIVATE stereowalk_hls stereowalk_eval stereowalk_scene
   benchmark::benchmark stereowalk_warnings)
+
+# The host's floor stage per frame; PCL's RANSAC plane beside it where PCL is installed (never
+# required).
+add_executable(bench_floor bench_floor.cpp)
+target_link_libraries(bench_floor PRIVATE stereowalk_perception stereowalk_hls stereowalk_scene
+  benchmark::benchmark stereowalk_warnings)
+find_package(PCL 1.10 QUIET COMPONENTS common segmentation)
+if(PCL_FOUND)
+  target_compile_definitions(bench_floor PRIVATE STEREOWALK_HAS_PCL=1)
+  target_include_directories(bench_floor SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(bench_floor PRIVATE ${PCL_LIBRARIES})
+endif()

@@ -112,9 +112,16 @@ void check_size(const char* what, int w, int h, const StereoCamera& camera) {
 std::vector<CameraPoint> disparity_to_points(const hls::DisparityFrame& frame,
                                              const StereoCamera& camera,
                                              std::uint8_t min_reliability) {
+  std::vector<CameraPoint> points;
+  disparity_to_points(frame, camera, min_reliability, points);
+  return points;
+}
+
+void disparity_to_points(const hls::DisparityFrame& frame, const StereoCamera& camera,
+                         std::uint8_t min_reliability, std::vector<CameraPoint>& points) {
   const int w = frame.disparity16.width(), h = frame.disparity16.height();
   check_size("disparity", w, h, camera);
-  std::vector<CameraPoint> points;
+  points.clear();
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const std::uint16_t d16 = frame.disparity16.at(u, v);
@@ -125,7 +132,6 @@ std::vector<CameraPoint> disparity_to_points(const hls::DisparityFrame& frame,
       points.push_back({p.cast<float>(), rel, static_cast<std::uint16_t>(u),
                         static_cast<std::uint16_t>(v)});
     }
-  return points;
 }
 
 std::vector<CameraPoint> disparity_to_points(const Plane<float>& disparity,

@@ -54,6 +54,9 @@ struct CameraPoint {
 std::vector<CameraPoint> disparity_to_points(const hls::DisparityFrame& frame,
                                              const StereoCamera& camera,
                                              std::uint8_t min_reliability = 0);
+// The same into `points` (cleared first; its capacity is reused frame after frame).
+void disparity_to_points(const hls::DisparityFrame& frame, const StereoCamera& camera,
+                         std::uint8_t min_reliability, std::vector<CameraPoint>& points);
 
 // The same from a disparity image in pixels, as `stereowalk match` writes disparity.pfm (a pixel
 // without disparity is +inf, NaN or <= 0), and a reliability image of the same size (nullptr:

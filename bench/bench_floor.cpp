@@ -1,0 +1,149 @@
+// Time per 352x288 frame of the host's floor stage on the default scene (matched by the engine
+// model): disparity to points, the edge-band filter, the randomized Hough transform (with and
+// without the least-squares refinement), classification, all of it together; beside PCL's
+// RANSAC plane segmentation on the same points where PCL is installed.
+// Run: build/release/bench/bench_floor
+#include <benchmark/benchmark.h>
+
+#include "stereowalk/geometry/stereo_camera.hpp"
+#include "stereowalk/hls/stereo_model.hpp"
+#include "stereowalk/perception/edge_filter.hpp"
+#include "stereowalk/perception/floor.hpp"
+#include "stereowalk/scene/renderer.hpp"
+#include "stereowalk/scene/scenes.hpp"
+
+#ifdef STEREOWALK_HAS_PCL
+#include <pcl/ModelCoefficients.h>
+#include <pcl/point_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#endif
+
+namespace {
+
+namespace geometry = stereowalk::geometry;
+namespace perception = stereowalk::perception;
+namespace scene = stereowalk::scene;
+
+struct Frame {
+  geometry::StereoCamera camera;
+  stereowalk::hls::DisparityFrame disparity;
+  std::vector<geometry::CameraPoint> points;
+};
+
+const Frame& frame() {
+  static const Frame f = [] {
+    Frame r;
+    const scene::CameraRig rig = scene::make_head_rig();
+    const auto pair = scene::render(scene::make_scene("default"), rig, {}, 1);
+    r.disparity = stereowalk::hls::compute_disparity(pair.left, pair.right,
+                                                     stereowalk::hls::EngineParams::defaults());
+    r.camera = scene::stereo_camera(rig, 0.45, std::numbers::pi / 6);
+    r.points = geometry::disparity_to_points(r.disparity, r.camera);
+    return r;
+  }();
+  return f;
+}
+
+perception::KinematicPrior prior() {
+  return {geometry::plane_below(0.46, 0.53)};  // a couple of degrees and centimetres off
+}
+
+void BM_DisparityToPoints(benchmark::State& state) {
+  const Frame& f = frame();
+  std::vector<geometry::CameraPoint> points;
+  for (auto _ : state) {
+    geometry::disparity_to_points(f.disparity, f.camera, 0, points);
+    benchmark::DoNotOptimize(points.data());
+  }
+  state.counters["points"] = static_cast<double>(f.points.size());
+}
+BENCHMARK(BM_DisparityToPoints)->Unit(benchmark::kMillisecond);
+
+void BM_ExtractFloor(benchmark::State& state) {
+  const Frame& f = frame();
+  perception::FloorSettings settings;
+  settings.refine_iterations = static_cast<int>(state.range(0));
+  perception::FloorExtractor extractor(f.camera, settings);
+  for (auto _ : state) benchmark::DoNotOptimize(extractor.extract(f.points, prior()));
+  state.SetLabel(state.range(0) == 0 ? "Hough only (paper)" : "Hough + least squares");
+}
+BENCHMARK(BM_ExtractFloor)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_Classify(benchmark::State& state) {
+  const Frame& f = frame();
+  perception::FloorExtractor extractor(f.camera);
+  const auto floor = extractor.extract(f.points, prior()).floor;
+  std::vector<perception::FloorPoint> classified;
+  for (auto _ : state) {
+    extractor.classify(f.points, floor, classified);
+    benchmark::DoNotOptimize(classified.data());
+  }
+}
+BENCHMARK(BM_Classify)->Unit(benchmark::kMillisecond);
+
+// The whole floor stage of one frame: extraction and classification.
+void BM_ExtractAndClassify(benchmark::State& state) {
+  const Frame& f = frame();
+  perception::FloorExtractor extractor(f.camera);
+  std::vector<perception::FloorPoint> classified;
+  for (auto _ : state) {
+    const auto e = extractor.extract(f.points, prior());
+    extractor.classify(f.points, e.floor, classified);
+    benchmark::DoNotOptimize(classified.data());
+  }
+}
+BENCHMARK(BM_ExtractAndClassify)->Unit(benchmark::kMillisecond);
+
+void BM_EdgeFilter(benchmark::State& state) {
+  const Frame& f = frame();
+  perception::EdgeFilter edges(f.camera);
+  std::vector<geometry::CameraPoint> kept;
+  for (auto _ : state) {
+    edges.apply(f.points, kept);
+    benchmark::DoNotOptimize(kept.data());
+  }
+}
+BENCHMARK(BM_EdgeFilter)->Unit(benchmark::kMillisecond);
+
+// What the host does per frame from the decoded disparity: points, edge bands, floor, classes.
+void BM_FloorStage(benchmark::State& state) {
+  const Frame& f = frame();
+  perception::FloorExtractor extractor(f.camera);
+  perception::EdgeFilter edges(f.camera);
+  std::vector<geometry::CameraPoint> all, points;
+  std::vector<perception::FloorPoint> classified;
+  for (auto _ : state) {
+    geometry::disparity_to_points(f.disparity, f.camera, 0, all);
+    edges.apply(all, points);
+    const auto e = extractor.extract(points, prior());
+    extractor.classify(points, e.floor, classified);
+    benchmark::DoNotOptimize(classified.data());
+  }
+}
+BENCHMARK(BM_FloorStage)->Unit(benchmark::kMillisecond);
+
+#ifdef STEREOWALK_HAS_PCL
+void BM_PclRansacPlane(benchmark::State& state) {
+  const Frame& f = frame();
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& p : f.points) cloud->push_back({p.position.x(), p.position.y(), p.position.z()});
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setModelType(pcl::SACMODEL_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(0.01);
+  seg.setInputCloud(cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  for (auto _ : state) {
+    seg.segment(inliers, coefficients);
+    benchmark::DoNotOptimize(coefficients);
+  }
+  state.counters["inliers"] = static_cast<double>(inliers.indices.size());
+}
+BENCHMARK(BM_PclRansacPlane)->Unit(benchmark::kMillisecond);
+#endif
+
+}  // namespace
+
+BENCHMARK_MAIN();

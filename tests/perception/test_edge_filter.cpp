@@ -1,0 +1,74 @@
+// perception::drop_edge_bands: exactly the near side's band at a depth edge goes, nothing on a
+// smooth surface, in any of the four directions.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "stereowalk/perception/edge_filter.hpp"
+
+namespace {
+
+namespace geometry = stereowalk::geometry;
+namespace perception = stereowalk::perception;
+
+// A frontal scene: disparity d_near where near(u, v), else d_far; every pixel has a point.
+template <typename Near>
+std::vector<geometry::CameraPoint> scene(const geometry::StereoCamera& c, double d_near,
+                                         double d_far, Near near) {
+  std::vector<geometry::CameraPoint> points;
+  for (int v = 0; v < c.image_height; ++v)
+    for (int u = 0; u < c.image_width; ++u) {
+      const double d = near(u, v) ? d_near : d_far;
+      points.push_back({c.back_project(u, v, d).cast<float>(), 200,
+                        static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(v)});
+    }
+  return points;
+}
+
+TEST(EdgeFilter, DropsTheNearSidesBandOnly) {
+  geometry::StereoCamera c;
+  c.image_width = 40;
+  c.image_height = 30;
+  c.cx = 20;
+  c.cy = 15;
+  // A near square u in [10, 30), v in [8, 22) in front of a far wall.
+  const auto near = [](int u, int v) { return u >= 10 && u < 30 && v >= 8 && v < 22; };
+  const auto points = scene(c, 20.0, 10.0, near);
+  perception::EdgeFilterSettings s;
+  s.radius = 3;
+  const auto kept = perception::drop_edge_bands(points, c, s);
+  std::vector<int> kept_at(static_cast<std::size_t>(c.image_width * c.image_height), 0);
+  for (const auto& p : kept) kept_at[static_cast<std::size_t>(p.v * c.image_width + p.u)] = 1;
+  for (int v = 0; v < c.image_height; ++v)
+    for (int u = 0; u < c.image_width; ++u) {
+      // A near pixel goes when a far one lies within 3 px along its row or column.
+      const bool in_band = near(u, v) && (u < 13 || u >= 27 || v < 11 || v >= 19);
+      EXPECT_EQ(kept_at[static_cast<std::size_t>(v * c.image_width + u)], in_band ? 0 : 1)
+          << u << "," << v;
+    }
+}
+
+TEST(EdgeFilter, KeepsASmoothSlope) {
+  geometry::StereoCamera c;
+  // The floor's disparity grows by 0.1 px a row: a drop of 0.4 px within the radius is no edge.
+  std::vector<geometry::CameraPoint> points;
+  for (int v = 0; v < c.image_height; ++v)
+    for (int u = 0; u < c.image_width; ++u)
+      points.push_back({c.back_project(u, v, 5.0 + 0.1 * v).cast<float>(), 200,
+                        static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(v)});
+  EXPECT_EQ(perception::drop_edge_bands(points, c).size(), points.size());
+}
+
+TEST(EdgeFilter, RefusesBadArguments) {
+  const geometry::StereoCamera c;
+  perception::EdgeFilterSettings s;
+  s.radius = 0;
+  EXPECT_THROW(perception::drop_edge_bands({}, c, s), std::invalid_argument);
+  s = {};
+  s.jump = 0;
+  EXPECT_THROW(perception::drop_edge_bands({}, c, s), std::invalid_argument);
+  const std::vector<geometry::CameraPoint> outside{{{0, 0, 1}, 1, 400, 10}};
+  EXPECT_THROW(perception::drop_edge_bands(outside, c), std::invalid_argument);
+}
+
+}  // namespace
