@@ -20,5 +20,6 @@ void add_match_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_cosim_command(CLI::App& app);
 void add_link_command(CLI::App& app);
+void add_floor_command(CLI::App& app);
 
 }  // namespace stereowalk::cli

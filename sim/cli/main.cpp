@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   stereowalk::cli::add_cosim_command(app);
 #endif
   stereowalk::cli::add_link_command(app);
+  stereowalk::cli::add_floor_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -14,6 +14,7 @@
 
 #include "../common/run_command.hpp"
 #include "stereowalk/io/image_io.hpp"
+#include "stereowalk/io/ply.hpp"
 
 namespace fs = std::filesystem;
 
@@ -124,7 +125,7 @@ TEST_F(CliTest, MatchReadsColourPpmAndJpeg) {
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  for (const char* sub : {"render", "match", "evaluate"}) {
+  for (const char* sub : {"render", "match", "evaluate"}) {  // the commands that write --out
     const CmdResult r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("--out"), std::string::npos) << sub << r.out;
@@ -240,6 +241,73 @@ TEST_F(CliTest, LinkOnTheModelBoard) {
                                   write_file("v.link", std::string("write SCRATCH ") + v + "\n"));
     EXPECT_EQ(refused.status, 2) << v << "\n" << refused.out;
   }
+}
+
+// render -> match -> floor: the plane the renderer's camera.yaml says (0.45 m, 30 degrees).
+TEST_F(CliTest, FloorOfAMatchedScene) {
+  const fs::path s = scene();
+  const fs::path m = dir_ / "match";
+  ASSERT_EQ(run("match " + (s / "left.png").string() + " " + (s / "right.png").string() +
+                " --out " + m.string()).status, 0);
+  const fs::path ply = dir_ / "cloud" / "points.ply";
+  fs::create_directories(ply.parent_path());
+  const CmdResult r = run("floor --disparity " + (m / "disparity.pfm").string() +
+                          " --reliability " + (m / "reliability.png").string() + " --camera " +
+                          (s / "camera.yaml").string() + " --ply " + ply.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["source"], "extracted");
+  EXPECT_NEAR(j["camera_height_m"].get<double>(), 0.45, 0.005);
+  EXPECT_NEAR(j["camera_pitch_deg"].get<double>(), 30.0, 0.5);
+  EXPECT_NEAR(j["camera_roll_deg"].get<double>(), 0.0, 0.5);
+  EXPECT_GT(j["inlier_fraction"].get<double>(), 0.5);
+  EXPECT_GT(j["classes"]["obstacle"].get<long>(), 1000);  // the default scene's boxes
+  ASSERT_TRUE(fs::exists(ply));
+  const auto cloud = stereowalk::io::read_ply(ply);
+  EXPECT_EQ(static_cast<long>(cloud.size()), j["points"].get<long>());
+
+  // The text form says the same.
+  const CmdResult text = run("floor --disparity " + (m / "disparity.pfm").string() +
+                             " --camera " + (s / "camera.yaml").string());
+  ASSERT_EQ(text.status, 0) << text.out;
+  EXPECT_NE(text.out.find("camera over it: height 0.4"), std::string::npos) << text.out;
+}
+
+TEST_F(CliTest, FloorRejectsBadInput) {
+  const fs::path s = scene();
+  const fs::path m = dir_ / "match";
+  ASSERT_EQ(run("match " + (s / "left.png").string() + " " + (s / "right.png").string() +
+                " --out " + m.string()).status, 0);
+  const std::string disparity = " --disparity " + (m / "disparity.pfm").string();
+  const std::string camera = " --camera " + (s / "camera.yaml").string();
+  const auto rejected = [&](const std::string& args, const std::string& expect) {
+    const CmdResult r = run("floor" + args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(expect), std::string::npos) << "message lacks '" << expect << "':\n"
+                                                     << r.out;
+  };
+  rejected(camera, "--disparity");
+  rejected(disparity, "--camera");
+  rejected(disparity + " --camera " + (dir_ / "none.yaml").string(), "none.yaml");
+  rejected(" --disparity " + (s / "left.png").string() + camera, "left.png");
+  rejected(disparity + camera + " --reliability " + (dir_ / "none.png").string(), "none.png");
+  rejected(disparity + camera + " --min-reliability 300", "min-reliability");
+  // A disparity image of another size than the camera's.
+  const std::string small = write_file("small.yaml",
+      "%YAML:1.0\nimage_width: 100\nimage_height: 80\nfx: 200\nfy: 200\ncx: 50\ncy: 40\n"
+      "baseline: 0.05\n");
+  rejected(disparity + " --camera " + small, "disparity.pfm");
+  const std::string half = write_file("half.yaml",
+      "%YAML:1.0\nimage_width: 352\nimage_height: 288\nfx: 200\nfy: 200\ncx: 175.5\n"
+      "cy: 143.5\nbaseline: 0.05\ncamera_height: 0.45\n");
+  rejected(disparity + " --camera " + half, "camera_pitch");
+  // The PLY is not written when the input is refused, and an existing one is left alone.
+  const fs::path ply = dir_ / "keep.ply";
+  std::ofstream(ply) << "sentinel";
+  rejected(disparity + " --camera " + small + " --ply " + ply.string(), "disparity.pfm");
+  std::ifstream in(ply);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()),
+            "sentinel");
 }
 
 }  // namespace
