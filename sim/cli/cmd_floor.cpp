@@ -94,7 +94,7 @@ void run_floor(const FloorOptions& o) {
   long counts[4] = {0, 0, 0, 0};
   for (const auto& p : classified) ++counts[static_cast<int>(p.point_class)];
 
-  if (!o.ply.empty() && !classified.empty()) {
+  if (!o.ply.empty()) {  // empty when there is no floor: no stale cloud stays behind
     std::vector<io::PlyPoint> cloud;
     cloud.reserve(classified.size());
     for (const auto& p : classified)
@@ -131,7 +131,7 @@ void run_floor(const FloorOptions& o) {
     nlohmann::json layers = nlohmann::json::array();
     for (const auto& l : estimate.layers)
       layers.push_back({{"points", l.points}, {"samples", l.samples}, {"votes", l.votes},
-                        {"peak_weight", l.peak_weight}, {"stopped", l.stopped}});
+                        {"peak_votes", l.peak_votes}, {"stopped", l.stopped}});
     j["layers"] = layers;
     std::printf("%s\n", j.dump().c_str());
   } else {
@@ -149,15 +149,16 @@ void run_floor(const FloorOptions& o) {
     }
     for (std::size_t i = 0; i < estimate.layers.size(); ++i) {
       const auto& l = estimate.layers[i];
-      std::printf("  layer %zu: %d points, %d triples, %d votes, peak %.0f votes (%s)\n", i,
-                  l.points, l.samples, l.votes, l.peak_weight,
+      std::printf("  layer %zu: %d points, %d triples, %d votes, peak %d votes (%s)\n", i,
+                  l.points, l.samples, l.votes, l.peak_votes,
                   l.stopped ? "stopped" : "sample budget");
     }
     std::printf("  time: edge filter %.2f ms, extraction %.2f ms, classification %.2f ms\n",
                 ms(t0 - t_edge), ms(t1 - t0), ms(t2 - t1));
-    if (!o.ply.empty() && !classified.empty())
-      std::printf("  wrote %s (floor grey, obstacle red, hole blue, overhead yellow; floor frame)\n",
-                  o.ply.string().c_str());
+    if (!o.ply.empty())
+      std::printf("  wrote %s: %zu points (floor grey, obstacle red, hole blue, overhead "
+                  "yellow; floor frame)\n",
+                  o.ply.string().c_str(), classified.size());
   }
   if (!found) throw CLI::RuntimeError(1);
 }

@@ -1,5 +1,15 @@
-# Accuracy metrics against ground truth and the OpenCV baselines (StereoBM, StereoSGBM).
-add_library(stereowalk_eval src/metrics.cpp src/opencv_baselines.cpp)
+# Accuracy metrics against ground truth, the OpenCV baselines (StereoBM, StereoSGBM) and
+# histogram plots (PNG).
+add_library(stereowalk_eval src/metrics.cpp src/opencv_baselines.cpp src/histogram_plot.cpp)
 target_include_directories(stereowalk_eval PUBLIC include)
 target_link_libraries(stereowalk_eval PUBLIC stereowalk_hls PRIVATE opencv_core opencv_calib3d
+  opencv_imgproc opencv_imgcodecs stereowalk_io
+  stereowalk_warnings)
+
+# The floor extraction against ground truth (the paper's figure 7): robot, renderer, engine
+# model, host perception.
+add_library(stereowalk_floor_eval src/floor_evaluation.cpp)
+target_include_directories(stereowalk_floor_eval PUBLIC include)
+target_link_libraries(stereowalk_floor_eval PUBLIC stereowalk_geometry stereowalk_scene
+  PRIVATE stereowalk_perception stereowalk_robot stereowalk_kinematics stereowalk_hls
   stereowalk_warnings)

@@ -310,4 +310,24 @@ TEST_F(CliTest, FloorRejectsBadInput) {
             "sentinel");
 }
 
+TEST_F(CliTest, EvaluateFloorWritesTheFigure) {
+  const fs::path out = dir_ / "eval";
+  const CmdResult r = run("evaluate-floor --scenes 2 --out " + out.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["scenes"], 2);
+  EXPECT_EQ(j["bands"].size(), 4u);
+  EXPECT_LT(j["extracted"]["worst_normal_deg"].get<double>(),
+            j["kinematics"]["worst_normal_deg"].get<double>());
+  EXPECT_TRUE(fs::exists(out / "floor_histograms.png"));
+  const auto png = cv::imread((out / "floor_histograms.png").string());
+  EXPECT_EQ(png.cols, 3 * 420);
+  std::ifstream in(out / "floor_evaluation.json");
+  const auto full = nlohmann::json::parse(in);
+  EXPECT_EQ(full["per_scene"].size(), 2u);
+  const CmdResult bad = run("evaluate-floor --scenes 0");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--scenes"), std::string::npos) << bad.out;
+}
+
 }  // namespace

@@ -71,6 +71,13 @@ TEST_F(PlyFile, RefusesBrokenFiles) {
   };
   refused("missing.ply", "", "not a PLY");
   refused("noheader.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", "end_header");
+  refused("bare.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty\nend_header\n",
+          "properties");
+  refused("colour.ply",
+          "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+          "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+          "end_header\n0 0 0 300 0 0\n",
+          "out of 0..255");
   refused("props.ply",
           "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n",
           "properties");

@@ -2,6 +2,7 @@
 // smooth surface, in any of the four directions.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <vector>
 
 #include "stereowalk/perception/edge_filter.hpp"
@@ -57,6 +58,21 @@ TEST(EdgeFilter, KeepsASmoothSlope) {
       points.push_back({c.back_project(u, v, 5.0 + 0.1 * v).cast<float>(), 200,
                         static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(v)});
   EXPECT_EQ(perception::drop_edge_bands(points, c).size(), points.size());
+}
+
+// A refused frame leaves nothing behind for the next one.
+TEST(EdgeFilter, ARefusedFrameLeavesNoTrace) {
+  const geometry::StereoCamera c;
+  perception::EdgeFilter filter(c);
+  const std::vector<geometry::CameraPoint> bad{
+      {c.back_project(100, 100, 40).cast<float>(), 1, 100, 100}, {{0, 0, 1}, 1, 400, 0}};
+  EXPECT_THROW(filter.apply(bad, *std::make_unique<std::vector<geometry::CameraPoint>>()),
+               std::invalid_argument);
+  const std::vector<geometry::CameraPoint> good{
+      {c.back_project(101, 100, 5).cast<float>(), 1, 101, 100}};
+  std::vector<geometry::CameraPoint> kept;
+  filter.apply(good, kept);
+  EXPECT_EQ(kept.size(), 1u);
 }
 
 TEST(EdgeFilter, RefusesBadArguments) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -115,7 +116,7 @@ TEST(FloorExtractor, APriorNoPlaneAgreesWithStands) {
   const perception::KinematicPrior prior{geometry::plane_below(0.45, 45 * kDeg)};
   const auto e = extractor.extract(points, prior);
   EXPECT_EQ(e.source, perception::FloorSource::kPrior);
-  EXPECT_NE(e.note.find("off the prior"), std::string::npos) << e.note;
+  EXPECT_NE(e.note.find("no plane agreed with the prior"), std::string::npos) << e.note;
   EXPECT_EQ(e.floor.normal, prior.floor.normal);
 }
 
@@ -127,6 +128,25 @@ TEST(FloorExtractor, NoPointsNoFloor) {
   EXPECT_NE(e.note.find("too few points"), std::string::npos) << e.note;
   const auto with_prior = extractor.extract({}, perception::KinematicPrior{geometry::plane_below(0.4, 0.5)});
   EXPECT_EQ(with_prior.source, perception::FloorSource::kPrior);
+}
+
+TEST(FloorExtractor, RefusesPointsItCannotUse) {
+  const geometry::StereoCamera camera;
+  perception::FloorExtractor extractor(camera);
+  auto points = plane_points(camera, geometry::plane_below(0.45, 0.5), 4, 4.0);
+  auto outside = points;
+  outside[3].u = 352;
+  EXPECT_THROW(extractor.extract(outside, std::nullopt), std::invalid_argument);
+  EXPECT_THROW(extractor.classify(outside, geometry::plane_below(0.45, 0.5)),
+               std::invalid_argument);
+  auto not_finite = points;
+  not_finite[5].position.y() = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(extractor.extract(not_finite, std::nullopt), std::invalid_argument);
+  auto behind = points;
+  behind[7].position.z() = -1.0f;
+  EXPECT_THROW(extractor.classify(behind, geometry::plane_below(0.45, 0.5)), std::invalid_argument);
+  // The extractor still works after refusing.
+  EXPECT_EQ(extractor.extract(points, std::nullopt).source, perception::FloorSource::kExtracted);
 }
 
 TEST(FloorExtractor, RefusesSettingsThatCannotWork) {
@@ -147,46 +167,62 @@ TEST(FloorExtractor, RefusesSettingsThatCannotWork) {
 
 // ---- Rendered scenes --------------------------------------------------------------------------
 
-struct BandStats {
-  double lo, hi, limit;
-  long n = 0, within = 0;
-};
-
-TEST(FloorOnRenderedScenes, AccuracyOverRandomScenes) {
+// From the nominal head, 12 random scenes: the paper's Hough peak alone and the refined plane
+// both meet the goals (normal within 0.5 degree, camera height within 5 mm).
+TEST(FloorOnRenderedScenes, HoughPeakAndRefinedPlaneOverRandomScenes) {
   const std::uint64_t seed = test_seed(2026);
-  std::vector<BandStats> bands = {{0.3, 0.5, 0.010}, {0.5, 1.0, 0.020}, {1.0, 1.5, 0.030}, {1.5, 2.0, 0.030}, {2.0, 3.0, 0.030}, {3.0, 1e9, 0.030}};
-  double worst_angle = 0, worst_height = 0;
   for (int s = 0; s < 12; ++s) {
     const scene::World world = scene::make_random_scene(seed + s);
     const scene::CameraRig rig = scene::make_head_rig(0.45, std::numbers::pi / 6);
-    auto f = stereowalk::test::make_floor_frame(world, rig, seed + s);
-    stereowalk::test::drop_edge_bands(f);
+    const auto f = stereowalk::test::make_floor_frame(world, rig, seed + s);
     perception::FloorExtractor extractor(f.camera);
-    const auto e = extractor.extract(f.points, perception::KinematicPrior{geometry::plane_below(0.46, 32 * kDeg, 1 * kDeg)});
-    ASSERT_EQ(e.source, perception::FloorSource::kExtracted) << e.note;
-    const double angle = geometry::normal_angle(e.floor, f.true_floor);
-    const double dh = e.floor.distance - f.true_floor.distance;
-    worst_angle = std::max(worst_angle, angle);
-    worst_height = std::max(worst_height, std::abs(dh));
-    for (std::size_t i = 0; i < f.points.size(); ++i) {
-      if (!f.truth[i].on_floor) continue;
-      const double h = e.floor.height(f.points[i].position.cast<double>());
-      for (auto& b : bands)
-        if (f.truth[i].floor_range >= b.lo && f.truth[i].floor_range < b.hi) {
-          ++b.n;
-          b.within += std::abs(h) <= b.limit;
-        }
-    }
-    std::printf("scene %d: %zu points, angle %.3f deg, height err %.1f mm (hough %.3f deg %.1f mm), inliers %.3f, layers",
-                s, f.points.size(), angle / kDeg, dh * 1000, geometry::normal_angle(e.hough_floor, f.true_floor) / kDeg, (e.hough_floor.distance - f.true_floor.distance) * 1000, e.inlier_fraction);
-    for (const auto& l : e.layers) std::printf(" [%d pts %d samples %.0f w %s]", l.points, l.samples, l.peak_weight, l.stopped ? "stop" : "budget");
-    std::printf("\n");
+    const auto e = extractor.extract(
+        f.points, perception::KinematicPrior{geometry::plane_below(0.46, 32 * kDeg, 1 * kDeg)});
+    ASSERT_EQ(e.source, perception::FloorSource::kExtracted) << "scene " << s << ": " << e.note;
+    const double angle = geometry::normal_angle(e.floor, f.true_floor) / kDeg;
+    const double dh = (e.floor.distance - f.true_floor.distance) * 1000;
+    const double hough_angle = geometry::normal_angle(e.hough_floor, f.true_floor) / kDeg;
+    const double hough_dh = (e.hough_floor.distance - f.true_floor.distance) * 1000;
+    std::printf("scene %2d: %5zu points; Hough peak %.3f deg %+.1f mm, refined %.3f deg %+.1f mm\n",
+                s, f.points.size(), hough_angle, hough_dh, angle, dh);
+    EXPECT_LT(hough_angle, 0.5) << "scene " << s;
+    EXPECT_LT(std::abs(hough_dh), 5.0) << "scene " << s;
+    EXPECT_LT(angle, 0.5) << "scene " << s;
+    EXPECT_LT(std::abs(dh), 5.0) << "scene " << s;
   }
-  for (const auto& b : bands)
-    std::printf("%.1f..%.1f m: %ld floor pixels, %.2f%% within %.0f mm\n", b.lo, b.hi, b.n,
-                100.0 * b.within / std::max(1L, b.n), b.limit * 1000);
-  EXPECT_LT(worst_angle, 0.5 * kDeg);
-  EXPECT_LT(worst_height, 0.005);
+}
+
+// The goals with the robot's joint sensors each off by 2 degrees (eval::evaluate_floor,
+// the same as `stereowalk evaluate-floor`): 95% of floor pixels within 10 mm at 0.3-0.5 m,
+// 20 mm at 0.5-1 m, 30 mm beyond (to 3 m); every frame's plane within 0.5 degree and 5 mm; and
+// the extracted plane better than the kinematics-only one, as the paper says.
+TEST(FloorOnRenderedScenes, GoalsWithMiscalibratedJoints) {
+  stereowalk::eval::FloorEvaluationOptions o;
+  o.scenes = 10;
+  o.seed = test_seed(5);
+  o.calibration_error_rad = 2 * kDeg;
+  const auto e = stereowalk::eval::evaluate_floor(o);
+  double extracted_mean = 0, kinematics_mean = 0;
+  for (std::size_t s = 0; s < e.scenes.size(); ++s) {
+    const auto& r = e.scenes[s];
+    std::printf("scene %zu: %-13s extracted %.3f deg %+.1f mm, kinematics %.3f deg %+.1f mm\n", s,
+                r.source.c_str(), r.extracted.normal_deg, r.extracted.height_mm,
+                r.kinematics.normal_deg, r.kinematics.height_mm);
+    EXPECT_LT(r.extracted.normal_deg, 0.5) << "scene " << s << ": " << r.note;
+    EXPECT_LT(std::abs(r.extracted.height_mm), 5.0) << "scene " << s << ": " << r.note;
+    extracted_mean += r.extracted.normal_deg / static_cast<double>(e.scenes.size());
+    kinematics_mean += r.kinematics.normal_deg / static_cast<double>(e.scenes.size());
+  }
+  EXPECT_LT(extracted_mean, kinematics_mean / 5);
+  for (std::size_t b = 0; b < stereowalk::eval::kFloorBands.size(); ++b) {
+    std::printf("%-10s %8zu floor pixels: %.2f%% within %.0f mm (kinematics only: %.2f%%)\n",
+                stereowalk::eval::kFloorBands[b].name, e.extracted[b].size(),
+                100 * e.within(b, true), stereowalk::eval::kFloorBands[b].limit * 1000,
+                100 * e.within(b, false));
+    EXPECT_GT(e.extracted[b].size(), 1000u);
+    EXPECT_GE(e.within(b, true), 0.95) << stereowalk::eval::kFloorBands[b].name;
+    EXPECT_GT(e.within(b, true), e.within(b, false)) << stereowalk::eval::kFloorBands[b].name;
+  }
 }
 
 // Low boxes at several ranges: classified as obstacle on their visible, reliable pixels; the
@@ -209,8 +245,7 @@ TEST(FloorOnRenderedScenes, LowBoxesAreObstacles) {
                                size, unit(rng) * 3.0,
                                scene::Speckle{rng(), 128.0, 70.0, 0.008}});
       }
-      auto f = stereowalk::test::make_floor_frame(world, scene::make_head_rig(), rng());
-      stereowalk::test::drop_edge_bands(f);
+      const auto f = stereowalk::test::make_floor_frame(world, scene::make_head_rig(), rng());
       perception::FloorExtractor extractor(f.camera);
       const auto e = extractor.extract(f.points, std::nullopt);
       ASSERT_EQ(e.source, perception::FloorSource::kExtracted) << e.note;

@@ -147,7 +147,8 @@ std::vector<CameraPoint> disparity_to_points(const Plane<float>& disparity,
     for (int u = 0; u < w; ++u) {
       const float d = disparity.at(u, v);
       const std::uint8_t rel = reliability != nullptr ? reliability->at(u, v) : 255;
-      if (!(std::isfinite(d) && d > 0) || rel < min_reliability) continue;
+      // Below the engine's 1/16 px there is no measurement (and the depth would overflow).
+      if (!(std::isfinite(d) && d >= kMinDisparity) || rel < min_reliability) continue;
       const Eigen::Vector3d p = camera.back_project(u, v, d);
       points.push_back({p.cast<float>(), rel, static_cast<std::uint16_t>(u),
                         static_cast<std::uint16_t>(v)});

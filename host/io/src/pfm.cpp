@@ -26,6 +26,16 @@ Plane<float> read_pfm(const std::filesystem::path& path) {
     throw IoError(path, "bad PFM size " + std::to_string(width) + "x" + std::to_string(height));
   if (scale == 0.0 || !std::isfinite(scale)) throw IoError(path, "bad PFM scale");
   in.get();  // the single whitespace byte after the header
+  // The data must be there before the image is allocated: a 20-byte header can claim 16 GiB.
+  const std::streampos data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto available = static_cast<std::uint64_t>(in.tellg() - data_start);
+  in.seekg(data_start);
+  if (available < 4ULL * static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height))
+    throw IoError(path, "truncated PFM data (" + std::to_string(width) + "x" +
+                            std::to_string(height) + " needs " +
+                            std::to_string(4ULL * static_cast<std::uint64_t>(width) * height) +
+                            " bytes)");
   const bool big_endian = scale > 0.0;
   Plane<float> image(width, height);
   std::vector<char> bytes(static_cast<std::size_t>(width) * 4);

@@ -61,7 +61,9 @@ std::vector<PlyPoint> read_ply(const std::filesystem::path& path) {
       words >> name >> count;
       if (name != "vertex") throw IoError(path, "only a vertex element is supported");
     } else if (keyword == "property") {
-      properties.push_back(line.substr(9));
+      std::string rest;
+      std::getline(words >> std::ws, rest);
+      properties.push_back(rest);
     }
   }
   if (!in) throw IoError(path, "no end_header");
@@ -81,6 +83,8 @@ std::vector<PlyPoint> read_ply(const std::filesystem::path& path) {
       int r = 0, g = 0, b = 0;
       if (!(in >> p.position[0] >> p.position[1] >> p.position[2] >> r >> g >> b))
         throw IoError(path, "truncated vertex data");
+      for (const int c : {r, g, b})
+        if (c < 0 || c > 255) throw IoError(path, "colour " + std::to_string(c) + " out of 0..255");
       p.colour = {static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(g),
                   static_cast<std::uint8_t>(b)};
     }

@@ -24,13 +24,13 @@ void EdgeFilter::apply(std::span<const geometry::CameraPoint> points,
            static_cast<std::size_t>(u + r);
   };
   // Disparity per pixel, from depth: d = f b / z. The border stays 0 (no point).
-  const auto fb = static_cast<float>(camera_.fx * camera_.baseline);
-  for (const geometry::CameraPoint& p : points) {
+  // All points are checked before any is written: a refused frame leaves nothing behind.
+  for (const geometry::CameraPoint& p : points)
     if (p.u >= w || p.v >= h)
       throw std::invalid_argument("edge filter: point at pixel (" + std::to_string(p.u) + ", " +
                                   std::to_string(p.v) + ") outside the camera's image");
-    disparity_[index(p.u, p.v)] = fb / p.position.z();
-  }
+  const auto fb = static_cast<float>(camera_.fx * camera_.baseline);
+  for (const geometry::CameraPoint& p : points) disparity_[index(p.u, p.v)] = fb / p.position.z();
   kept.clear();
   kept.reserve(points.size());
   const auto jump = static_cast<float>(settings_.jump);

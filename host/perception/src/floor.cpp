@@ -80,6 +80,7 @@ const char* floor_source_name(FloorSource source) {
   switch (source) {
     case FloorSource::kExtracted: return "extracted";
     case FloorSource::kPrior: return "prior";
+    case FloorSource::kRefinedPrior: return "refined-prior";
     case FloorSource::kNone: return "none";
   }
   return "?";
@@ -110,8 +111,8 @@ FloorExtractor::FloorExtractor(const geometry::StereoCamera& camera, FloorSettin
       throw std::invalid_argument(name + "bin widths must be positive");
     if (i > 0 && !(l.band > 0))
       throw std::invalid_argument(name + "a finer layer needs a positive band");
-    if (l.max_samples < 1 || !(l.stop_weight > 0))
-      throw std::invalid_argument(name + "max_samples and stop_weight must be positive");
+    if (l.max_samples < 1 || l.stop_votes < 1)
+      throw std::invalid_argument(name + "max_samples and stop_votes must be positive");
     max_samples = std::max(max_samples, static_cast<std::size_t>(l.max_samples));
   }
   if (s.candidate_peaks < 1) throw std::invalid_argument("floor settings: candidate_peaks < 1");
@@ -132,7 +133,7 @@ FloorExtractor::FloorExtractor(const geometry::StereoCamera& camera, FloorSettin
     if (c % static_cast<std::size_t>(s.refine_stride) == 0) on_grid_[c] |= kRefineBit;
   }
   // Fewer than a quarter of the table in use keeps linear probing short.
-  bins_.assign(std::bit_ceil(4 * max_samples), Bin{0, 0.0f, 0});
+  bins_.assign(std::bit_ceil(4 * max_samples), Bin{0, 0.0f, 0, 0});
   votes_.reserve(max_samples);
 }
 
@@ -140,6 +141,9 @@ void FloorExtractor::check_pixel(const geometry::CameraPoint& p) const {
   if (p.u >= camera_.image_width || p.v >= camera_.image_height)
     throw std::invalid_argument("floor: point at pixel (" + std::to_string(p.u) + ", " +
                                 std::to_string(p.v) + ") outside the camera's image");
+  if (!p.position.allFinite() || !(p.position.z() > 0))
+    throw std::invalid_argument("floor: point at pixel (" + std::to_string(p.u) + ", " +
+                                std::to_string(p.v) + ") is not finite and in front of the camera");
 }
 
 double FloorExtractor::height_sigma(const Eigen::Vector3d& p,
@@ -153,12 +157,16 @@ bool FloorExtractor::on_floor(double height, double sigma) const {
   return std::abs(height) <= std::max(settings_.floor_tolerance, settings_.sigmas * sigma);
 }
 
-LayerReport FloorExtractor::vote(const HoughLayer& layer, std::span<const Eigen::Vector3f> positions,
-                                 std::span<const float> weights) {
+LayerReport FloorExtractor::vote(const HoughLayer& layer,
+                                 std::span<const Eigen::Vector3f> positions,
+                                 std::span<const float> weights, const std::optional<Gate>& gate) {
   LayerReport report;
   report.points = static_cast<int>(positions.size());
   votes_.clear();
-  ++epoch_;
+  if (++epoch_ == 0) {  // after 2^32 layers: no bin may look current by accident
+    std::fill(bins_.begin(), bins_.end(), Bin{0, 0.0f, 0, 0});
+    epoch_ = 1;
+  }
   if (positions.size() < 3) return report;
   const std::uint64_t mask = bins_.size() - 1;
   const auto n = static_cast<std::uint64_t>(positions.size());
@@ -167,10 +175,12 @@ LayerReport FloorExtractor::vote(const HoughLayer& layer, std::span<const Eigen:
     return static_cast<std::size_t>(((rng_state_ >> 32) * n) >> 32);
   };
   const double min_cross = 2.0 * settings_.min_triangle_area;
-  // The stopping criterion counts in average votes, so that a frame of low reliability
-  // stops after as many votes as a reliable one.
+  const double gate_cos = gate ? std::cos(gate->max_angle) : -2.0;
+  // The peak is the heaviest bin; voting stops when it holds stop_votes votes (counted, not
+  // weighed: a product of three reliabilities is heavy-tailed, and a few lucky triples must not
+  // end the voting).
   float best = 0.0f;
-  double total_weight = 0.0;
+  std::uint32_t best_count = 0;
   for (int s = 0; s < layer.max_samples; ++s) {
     ++report.samples;
     const std::size_t ia = pick(), ib = pick(), ic = pick();
@@ -186,29 +196,39 @@ LayerReport FloorExtractor::vote(const HoughLayer& layer, std::span<const Eigen:
       normal = -normal;
       d = -d;
     }
+    if (gate && (normal.dot(gate->plane.normal) < gate_cos ||
+                 std::abs(d - gate->plane.distance) > gate->max_distance_error)) {
+      ++report.gated;
+      continue;  // a plane ruled out as the floor: a wall, a box side
+    }
     const HoughParameters h = parameters_of({normal, d});
-    const float w = weights[ia] * weights[ib] * weights[ic];
+    const float w = std::cbrt(weights[ia] * weights[ib] * weights[ic]);
     if (!(w > 0)) continue;
-    const std::uint64_t key =
-        pack(static_cast<std::int64_t>(std::floor(h.theta / layer.angle_bin)),
-             static_cast<std::int64_t>(std::floor(h.psi / layer.angle_bin)),
-             static_cast<std::int64_t>(std::floor(h.d / layer.distance_bin)));
+    const auto index = [](double x) {  // clamped before the cast: pack saturates anyway
+      return static_cast<std::int64_t>(std::clamp(std::floor(x), -2.0 * kIndexOffset,
+                                                  2.0 * kIndexOffset));
+    };
+    const std::uint64_t key = pack(index(h.theta / layer.angle_bin),
+                                   index(h.psi / layer.angle_bin), index(h.d / layer.distance_bin));
     votes_.push_back({static_cast<float>(h.theta), static_cast<float>(h.psi),
                       static_cast<float>(h.d), w, key});
     ++report.votes;
     std::uint64_t slot = mix(key) & mask;
     while (bins_[slot].epoch == epoch_ && bins_[slot].key != key) slot = (slot + 1) & mask;
     Bin& bin = bins_[slot];
-    if (bin.epoch != epoch_) bin = {key, 0.0f, epoch_};
+    if (bin.epoch != epoch_) bin = {key, 0.0f, 0, epoch_};
     bin.weight += w;
-    best = std::max(best, bin.weight);
-    total_weight += w;
-    if (best >= layer.stop_weight * total_weight / report.votes) {
+    ++bin.count;
+    if (bin.weight >= best) {
+      best = bin.weight;
+      best_count = bin.count;
+    }
+    if (best_count >= static_cast<std::uint32_t>(layer.stop_votes)) {
       report.stopped = true;
       break;
     }
   }
-  report.peak_weight = report.votes > 0 ? static_cast<double>(best) * report.votes / total_weight : 0.0;
+  report.peak_votes = static_cast<int>(best_count);
   return report;
 }
 
@@ -228,23 +248,27 @@ std::vector<FloorExtractor::Peak> FloorExtractor::peaks(int count) const {
   });
   bins.erase(std::unique(bins.begin(), bins.end()), bins.end());
 
-  const auto near = [](std::uint64_t k1, std::uint64_t k2, std::int64_t radius) {
+  const auto near = [](std::uint64_t k1, std::uint64_t k2, std::int64_t angle_radius,
+                        std::int64_t distance_radius) {
     for (int i = 0; i < 3; ++i)
-      if (std::abs(unpack(k1, i) - unpack(k2, i)) > radius) return false;
+      if (std::abs(unpack(k1, i) - unpack(k2, i)) > (i < 2 ? angle_radius : distance_radius))
+        return false;
     return true;
   };
   std::vector<Peak> result;
   std::vector<std::uint64_t> taken;
-  for (const auto& [weight, key] : bins) {
+  for (const auto& bin : bins) {
+    const std::uint64_t key = bin.second;  // (a structured binding cannot be captured in C++17)
+    const float weight = bin.first;
     if (static_cast<int>(result.size()) >= count) break;
     if (std::any_of(taken.begin(), taken.end(),
-                    [&](std::uint64_t k) { return near(k, key, 2); }))
-      continue;  // a shoulder of a stronger peak
+                    [&](std::uint64_t k) { return near(k, key, 2, 1); }))
+      continue;  // a shoulder of a stronger peak (a box top two bins up is a plane of its own)
     taken.push_back(key);
     // The peak: the weighted mean of the votes in the bin and its 26 neighbours.
     double sw = 0, st = 0, sp = 0, sd = 0;
     for (const Vote& v : votes_)
-      if (near(v.key, key, 1)) {
+      if (near(v.key, key, 1, 1)) {
         sw += v.weight;
         st += v.weight * v.theta;
         sp += v.weight * v.psi;
@@ -269,17 +293,38 @@ FloorEstimate FloorExtractor::extract(std::span<const geometry::CameraPoint> poi
     const auto band = static_cast<float>(layer.band);
     const std::optional<FastPlane> fast =
         plane ? std::optional<FastPlane>(std::in_place, *plane, 0.0, 1.0) : std::nullopt;
+    const auto max_depth = static_cast<float>(settings_.max_vote_depth);
     for (const geometry::CameraPoint& p : points) {
-      if ((on_grid_[p.u] & on_grid_[p.v] & bit) == 0) continue;
+      if ((on_grid_[p.u] & on_grid_[p.v] & bit) == 0 || p.position.z() > max_depth) continue;
       if (fast && std::abs(fast->height(p.position)) > band) continue;
       layer_positions_.push_back(p.position);
       layer_weights_.push_back(static_cast<float>(p.reliability) / 255.0f);
     }
-    estimate.layers.push_back(vote(layer, layer_positions_, layer_weights_));
+    // Votes count only for planes near what is known: on the first layer the prior (so that
+    // walls and box sides, which may hold more points than the floor, neither stop the voting
+    // nor crowd the floor out of the peaks), on finer layers the coarser layer's plane (the
+    // parameter window narrows with the bins; a wall's foot within the band cannot take over).
+    std::optional<Gate> gate;
+    if (li == 0 && prior)
+      gate = Gate{prior->floor, prior->max_normal_angle, prior->max_height_error};
+    else if (li > 0 && plane)
+      gate = Gate{*plane, 3.0 * settings_.layers[li - 1].angle_bin, layer.band};
+    estimate.layers.push_back(vote(layer, layer_positions_, layer_weights_, gate));
+    if (li == 0 && estimate.layers.back().votes > 0 &&
+        estimate.layers.back().peak_votes < settings_.min_peak_votes) {
+      estimate.note = "the votes did not concentrate (a peak of " +
+                      std::to_string(estimate.layers.back().peak_votes) + " of " +
+                      std::to_string(estimate.layers.back().votes) + " votes)";
+      break;
+    }
     if (estimate.layers.back().votes == 0) {
       if (li == 0) {
-        estimate.note = "too few points for a plane (" + std::to_string(layer_positions_.size()) +
-                        " in the first layer)";
+        estimate.note = estimate.layers.back().gated > 0
+                            ? "no plane agreed with the prior (" +
+                                  std::to_string(estimate.layers.back().gated) +
+                                  " triples voted for planes it rules out)"
+                            : "too few points for a plane (" +
+                                  std::to_string(layer_positions_.size()) + " in the first layer)";
         break;
       }
       continue;  // keep the coarser layer's plane
@@ -288,18 +333,21 @@ FloorEstimate FloorExtractor::extract(std::span<const geometry::CameraPoint> poi
       plane = peaks(1).front().plane;
       continue;
     }
-    // The first layer: the strongest plane that agrees with the prior and holds enough points.
+    // The first layer: of the strong planes that agree with the prior and hold enough points,
+    // the strongest, or a lower one parallel to it (the floor under a box top that is level
+    // and only a few cm up, which the prior cannot tell apart).
     const double floor_band = settings_.layers.size() > 1 ? settings_.layers[1].band : 0.05;
     std::string rejected;
+    int rejections = 0;
+    std::optional<Peak> strongest;
     for (const Peak& candidate : peaks(settings_.candidate_peaks)) {
       char why[160] = "";
       if (prior) {
         const double angle = geometry::normal_angle(candidate.plane, prior->floor);
         const double dh = candidate.plane.distance - prior->floor.distance;
         if (angle > prior->max_normal_angle || std::abs(dh) > prior->max_height_error)
-          std::snprintf(why, sizeof why,
-                        "a plane %.1f deg and %.0f mm off the prior", angle * 180 / std::numbers::pi,
-                        dh * 1000);
+          std::snprintf(why, sizeof why, "a plane %.1f deg and %.0f mm off the prior",
+                        angle * 180 / std::numbers::pi, dh * 1000);
       }
       if (why[0] == '\0') {
         std::size_t on_plane = 0;
@@ -311,13 +359,23 @@ FloorEstimate FloorExtractor::extract(std::span<const geometry::CameraPoint> poi
                         layer_positions_.size());
       }
       if (why[0] == '\0') {
-        plane = candidate.plane;
-        break;
+        if (!strongest) {
+          strongest = candidate;
+          plane = candidate.plane;
+        } else if (candidate.weight >= settings_.lowest_plane_ratio * strongest->weight &&
+                   geometry::normal_angle(candidate.plane, strongest->plane) <
+                       2.0 * layer.angle_bin &&
+                   candidate.plane.distance > plane->distance) {
+          plane = candidate.plane;
+        }
+        continue;
       }
-      rejected += rejected.empty() ? why : std::string("; ") + why;
+      if (++rejections <= 3) rejected += (rejected.empty() ? "" : "; ") + std::string(why);
     }
+    if (rejections > 3) rejected += "; " + std::to_string(rejections - 3) + " more";
     if (!plane) {
-      estimate.note = "no plane agreed: " + (rejected.empty() ? std::string("none found") : rejected);
+      estimate.note =
+          "no plane agreed: " + (rejected.empty() ? std::string("none found") : rejected);
       break;
     }
   }
@@ -326,23 +384,49 @@ FloorEstimate FloorExtractor::extract(std::span<const geometry::CameraPoint> poi
     estimate.hough_floor = *plane;
     for (int i = 0; i < settings_.refine_iterations; ++i) plane = refine(points, *plane);
     estimate.floor = *plane;
-  } else if (prior) {
-    estimate.source = FloorSource::kPrior;
-    estimate.floor = prior->floor;
+    estimate.inlier_fraction = inlier_fraction(points, estimate.floor);
   }
-  if (estimate.source != FloorSource::kNone && !points.empty()) {
-    const FastPlane floor(estimate.floor, settings_.disparity_sigma,
-                          camera_.fx * camera_.baseline);
-    const auto tolerance = static_cast<float>(settings_.floor_tolerance);
-    const auto sigmas = static_cast<float>(settings_.sigmas);
-    std::size_t inliers = 0;
-    for (const geometry::CameraPoint& p : points) {
-      const float height = floor.height(p.position);
-      inliers += std::abs(height) <= std::max(tolerance, sigmas * floor.sigma(p.position, height));
+  // A plane that explains fewer points than the prior is not the floor (a poorly textured floor
+  // lets a mixture of surfaces win the votes): the prior, refined on the points where that
+  // explains more, stands instead.
+  if (prior) {
+    const double prior_fraction = inlier_fraction(points, prior->floor);
+    if (!plane || prior_fraction > estimate.inlier_fraction) {
+      if (plane)
+        estimate.note = "the Hough plane explains fewer points than the prior (" +
+                        std::to_string(estimate.inlier_fraction) + " against " +
+                        std::to_string(prior_fraction) + ")";
+      estimate.source = FloorSource::kPrior;
+      estimate.floor = prior->floor;
+      estimate.inlier_fraction = prior_fraction;
+      geometry::Plane3d refined = prior->floor;
+      for (int i = 0; i < settings_.refine_iterations; ++i) refined = refine(points, refined);
+      const double refined_fraction = inlier_fraction(points, refined);
+      if (!points.empty() && settings_.refine_iterations > 0 &&
+          refined_fraction > prior_fraction &&
+          geometry::normal_angle(refined, prior->floor) <= prior->max_normal_angle &&
+          std::abs(refined.distance - prior->floor.distance) <= prior->max_height_error) {
+        estimate.source = FloorSource::kRefinedPrior;
+        estimate.floor = refined;
+        estimate.inlier_fraction = refined_fraction;
+      }
     }
-    estimate.inlier_fraction = static_cast<double>(inliers) / static_cast<double>(points.size());
   }
   return estimate;
+}
+
+double FloorExtractor::inlier_fraction(std::span<const geometry::CameraPoint> points,
+                                       const geometry::Plane3d& plane) const {
+  if (points.empty()) return 0.0;
+  const FastPlane floor(plane, settings_.disparity_sigma, camera_.fx * camera_.baseline);
+  const auto tolerance = static_cast<float>(settings_.floor_tolerance);
+  const auto sigmas = static_cast<float>(settings_.sigmas);
+  std::size_t inliers = 0;
+  for (const geometry::CameraPoint& p : points) {
+    const float height = floor.height(p.position);
+    inliers += std::abs(height) <= std::max(tolerance, sigmas * floor.sigma(p.position, height));
+  }
+  return static_cast<double>(inliers) / static_cast<double>(points.size());
 }
 
 geometry::Plane3d FloorExtractor::refine(std::span<const geometry::CameraPoint> points,

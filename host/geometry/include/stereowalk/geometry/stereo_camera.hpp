@@ -58,8 +58,11 @@ std::vector<CameraPoint> disparity_to_points(const hls::DisparityFrame& frame,
 void disparity_to_points(const hls::DisparityFrame& frame, const StereoCamera& camera,
                          std::uint8_t min_reliability, std::vector<CameraPoint>& points);
 
+// The smallest disparity taken as a measurement: the engine's resolution, 1/16 px.
+inline constexpr double kMinDisparity = 1.0 / 16.0;
+
 // The same from a disparity image in pixels, as `stereowalk match` writes disparity.pfm (a pixel
-// without disparity is +inf, NaN or <= 0), and a reliability image of the same size (nullptr:
+// without disparity is +inf, NaN or below kMinDisparity), and a reliability image of the same size (nullptr:
 // every pixel 255). Throws std::invalid_argument when a size is not the camera's.
 std::vector<CameraPoint> disparity_to_points(const Plane<float>& disparity,
                                              const Plane<std::uint8_t>* reliability,

@@ -7,15 +7,19 @@
 // three points' reliability; voting stops when the peak bin holds enough weight (or after a
 // sample budget), and the peak is the weighted mean of the votes around the peak bin. The
 // coarsest layer votes over the whole parameter space; each finer layer uses only the points
-// near the plane found so far, with finer bins. The strongest plane of the coarsest layer that
-// agrees with the kinematic prior (the floor as the joint angles put it) is taken; without a
-// prior the strongest one is.
+// near the plane found so far, with finer bins. With a kinematic prior (the floor as the joint
+// angles put it), the coarsest layer only counts votes for planes that agree with it; of its
+// strongest planes the strongest is the floor, unless a strong one lies parallel below it (the
+// paper takes the strongest: a box top a few cm up, level like the floor, can be stronger);
+// without a prior the same among all planes.
 //
 // Parameters of a plane with unit normal n (turned to the camera), camera frame x right, y down,
-// z forward: theta = asin(n.x) (the camera's roll over the plane, negated) and
-// phi = atan2(-n.z, -n.y) (its pitch, positive looking down), so a level camera's floor is the
-// origin of the (theta, phi) chart and phi*cos(theta) makes bins of equal solid angle
-// (sinusoidal projection): "fairness of voting". d is the camera's distance to the plane.
+// z forward: theta = asin(n.x) and phi = atan2(-n.z, -n.y). For a camera with no roll these are
+// 0 and its pitch (positive looking down); a roll r at pitch p gives theta = -asin(sin r cos p).
+// A level camera's floor is the origin of the (theta, phi) chart, far from its seam at
+// phi = +-pi and its poles at theta = +-pi/2 (planes facing sideways); phi*cos(theta) makes bins
+// of equal solid angle (sinusoidal projection): the paper's "fairness of voting". d is the
+// camera's distance to the plane.
 #pragma once
 
 #include <cstdint>
@@ -32,12 +36,14 @@
 namespace stereowalk::perception {
 
 // The floor as kinematics puts it, and how far the extracted plane may be from it and still be
-// the floor. The defaults allow a couple of degrees of joint-sensor calibration error on each
-// of several joints between the foot and the camera, and a soft carpet.
+// the floor. Joint sensors off by 2 degrees each add up to 9 degrees at the camera over the
+// humanoid's chain (ankle, knee, hip, neck), but barely move its height; so the angle is loose
+// (walls and box sides stay out: they are near 90 degrees off) and the height is tight (box tops
+// stand their height off).
 struct KinematicPrior {
   geometry::Plane3d floor;
-  double max_normal_angle = 0.14;  // radians (8 degrees)
-  double max_height_error = 0.06;  // metres
+  double max_normal_angle = 0.26;  // radians (15 degrees)
+  double max_height_error = 0.03;  // metres
 };
 
 // One layer of the multi-layer image and its voting.
@@ -47,19 +53,27 @@ struct HoughLayer {
   double distance_bin = 0.005;  // metres, bin width of d
   double band = 0.0;          // metres: only points this close to the previous layer's plane
                               // take part (the first layer: 0 = all points)
-  double stop_weight = 40.0;  // stop voting once the peak bin holds the weight of this many
-                              // average votes
+  int stop_votes = 40;        // stop voting once the peak (heaviest) bin holds this many votes
   int max_samples = 2000;     // triples drawn at most
 };
 
 struct FloorSettings {
   std::vector<HoughLayer> layers = {
-      {8, 0.035, 0.02, 0.0, 25.0, 1500},   // 2 degrees, 2 cm over all points
-      {4, 0.009, 0.005, 0.05, 40.0, 1500},  // 0.5 degree, 5 mm within 5 cm of the plane
-      {2, 0.0035, 0.002, 0.02, 60.0, 2000},  // 0.2 degree, 2 mm within 2 cm
+      {8, 0.035, 0.02, 0.0, 25, 3000},    // 2 degrees, 2 cm over all points
+      {4, 0.009, 0.005, 0.05, 40, 1500},  // 0.5 degree, 5 mm within 5 cm of the plane
+      {2, 0.0035, 0.002, 0.02, 60, 2000},  // 0.2 degree, 2 mm within 2 cm
   };
   double min_triangle_area = 2e-3;  // m^2: smaller triangles give too uncertain a normal
-  int candidate_peaks = 3;          // strongest planes of the first layer checked against the prior
+  // Points deeper than this do not vote: beyond, a tenth of a pixel of disparity is decimetres
+  // (the paper leaves out 2 m and more).
+  double max_vote_depth = 4.0;  // metres
+  // No floor is found when the first layer's peak holds fewer votes than this: the votes are
+  // noise (a floor too poor in texture, or hidden).
+  int min_peak_votes = 8;
+  int candidate_peaks = 8;          // strongest planes of the first layer checked against the prior
+  // A plane parallel to the strongest agreeing one and below it (the floor under a box top)
+  // is taken instead when it holds at least this fraction of the strongest one's votes.
+  double lowest_plane_ratio = 0.3;
   double min_floor_fraction = 0.05; // the floor must hold this fraction of the first layer's points
   std::uint64_t seed = 1;           // the random triples: the same seed, the same plane
   // Beyond the paper: weighted least-squares passes over the points near the Hough plane
@@ -94,14 +108,18 @@ struct FloorSettings {
 struct LayerReport {
   int points = 0;          // that took part
   int samples = 0;         // triples drawn
-  int votes = 0;           // triples that voted (others were degenerate)
-  double peak_weight = 0;  // in the peak bin when voting stopped, in average votes
+  int votes = 0;           // triples that voted (others were degenerate or gated)
+  int gated = 0;           // triples whose plane was ruled out (first layer: by the prior;
+                           // finer layers: too far from the coarser layer's plane)
+  int peak_votes = 0;      // in the peak bin when voting stopped
   bool stopped = false;    // by the stopping criterion (else the sample budget ran out)
 };
 
 enum class FloorSource : std::uint8_t {
   kExtracted,  // the Hough plane, agreeing with the prior (or no prior given)
-  kPrior,      // no extracted plane agreed with the prior: the prior stands
+  kPrior,      // no extracted plane agreed with the prior (or explained as many points): the
+               // prior stands
+  kRefinedPrior,  // as kPrior, but the prior refined on the points explains more of them
   kNone,       // too few points and no prior
 };
 const char* floor_source_name(FloorSource source);
@@ -135,11 +153,12 @@ class FloorExtractor {
   explicit FloorExtractor(const geometry::StereoCamera& camera, FloorSettings settings = {});
 
   // The points as geometry::disparity_to_points gives them (any subset, any order). Throws
-  // std::invalid_argument for a point whose pixel lies outside the camera's image.
+  // std::invalid_argument for a point whose pixel lies outside the camera's image or whose
+  // position is not finite with z > 0.
   FloorEstimate extract(std::span<const geometry::CameraPoint> points,
                         const std::optional<KinematicPrior>& prior);
 
-  // Every point in floor coordinates with its class, in the order given.
+  // Every point in floor coordinates with its class, in the order given. Throws as extract.
   std::vector<FloorPoint> classify(std::span<const geometry::CameraPoint> points,
                                    const geometry::Plane3d& floor);
   // The same into `out` (resized; its capacity is reused frame after frame).
@@ -161,17 +180,25 @@ class FloorExtractor {
   struct Bin {
     std::uint64_t key;
     float weight;
+    std::uint32_t count;
     std::uint32_t epoch;
   };
   struct Peak {
     geometry::Plane3d plane;
     double weight;
   };
+  struct Gate {  // votes count only for planes this close to `plane`
+    geometry::Plane3d plane;
+    double max_angle;           // radians
+    double max_distance_error;  // metres
+  };
   LayerReport vote(const HoughLayer& layer, std::span<const Eigen::Vector3f> positions,
-                   std::span<const float> weights);
-  std::vector<Peak> peaks(int count) const;
+                   std::span<const float> weights, const std::optional<Gate>& gate);
+  std::vector<Peak> peaks(int count) const;  // strongest first, shoulders suppressed
   geometry::Plane3d refine(std::span<const geometry::CameraPoint> points,
-                           const geometry::Plane3d& plane) const;  // strongest first, shoulders suppressed
+                           const geometry::Plane3d& plane) const;
+  double inlier_fraction(std::span<const geometry::CameraPoint> points,
+                         const geometry::Plane3d& plane) const;
 
   geometry::StereoCamera camera_;
   FloorSettings settings_;
