@@ -177,8 +177,7 @@ LayerReport FloorExtractor::vote(const HoughLayer& layer,
   const double min_cross = 2.0 * settings_.min_triangle_area;
   const double gate_cos = gate ? std::cos(gate->max_angle) : -2.0;
   // The peak is the heaviest bin; voting stops when it holds stop_votes votes (counted, not
-  // weighed: a product of three reliabilities is heavy-tailed, and a few lucky triples must not
-  // end the voting).
+  // weighed, so that a few very reliable triples cannot end the voting alone).
   float best = 0.0f;
   std::uint32_t best_count = 0;
   for (int s = 0; s < layer.max_samples; ++s) {
@@ -202,6 +201,8 @@ LayerReport FloorExtractor::vote(const HoughLayer& layer,
       continue;  // a plane ruled out as the floor: a wall, a box side
     }
     const HoughParameters h = parameters_of({normal, d});
+    // The triple's weight: the geometric mean of its reliabilities (their product let a few
+    // very reliable points outvote a poorly textured floor).
     const float w = std::cbrt(weights[ia] * weights[ib] * weights[ic]);
     if (!(w > 0)) continue;
     const auto index = [](double x) {  // clamped before the cast: pack saturates anyway
@@ -391,7 +392,9 @@ FloorEstimate FloorExtractor::extract(std::span<const geometry::CameraPoint> poi
   // explains more, stands instead.
   if (prior) {
     const double prior_fraction = inlier_fraction(points, prior->floor);
-    if (!plane || prior_fraction > estimate.inlier_fraction) {
+    // (By a clear margin: a good Hough plane and a good prior explain the same points to within
+    // noise.)
+    if (!plane || prior_fraction > estimate.inlier_fraction + settings_.prior_inlier_margin) {
       if (plane)
         estimate.note = "the Hough plane explains fewer points than the prior (" +
                         std::to_string(estimate.inlier_fraction) + " against " +
@@ -403,7 +406,7 @@ FloorEstimate FloorExtractor::extract(std::span<const geometry::CameraPoint> poi
       for (int i = 0; i < settings_.refine_iterations; ++i) refined = refine(points, refined);
       const double refined_fraction = inlier_fraction(points, refined);
       if (!points.empty() && settings_.refine_iterations > 0 &&
-          refined_fraction > prior_fraction &&
+          refined_fraction >= prior_fraction &&
           geometry::normal_angle(refined, prior->floor) <= prior->max_normal_angle &&
           std::abs(refined.distance - prior->floor.distance) <= prior->max_height_error) {
         estimate.source = FloorSource::kRefinedPrior;

@@ -86,8 +86,11 @@ FloorEvaluation evaluate_floor(const FloorEvaluationOptions& o) {
     for (int k = 0; k < o.steps; ++k)
       robot.queue_step({0.02 + 0.03 * random(10 + k), -0.01 + 0.02 * random(20 + k),
                         -0.1 + 0.2 * random(30 + k)});
-    const int frames = settings.frames_per_step * o.steps +
-                       static_cast<int>(random(2) * settings.frames_per_step) + 20;
+    // The frame is taken somewhere in the last step (standing still without steps).
+    const int frames =
+        o.steps == 0 ? 1
+                     : settings.frames_per_step * (o.steps - 1) + 1 +
+                           static_cast<int>(random(2) * (settings.frames_per_step - 1));
     for (int f = 0; f < frames; ++f) robot.advance();
 
     const scene::World world = scene::make_random_scene(scene_seed);

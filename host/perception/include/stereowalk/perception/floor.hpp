@@ -70,6 +70,9 @@ struct FloorSettings {
   // No floor is found when the first layer's peak holds fewer votes than this: the votes are
   // noise (a floor too poor in texture, or hidden).
   int min_peak_votes = 8;
+  // The prior replaces a Hough plane that explains fewer of the points than it does by more
+  // than this fraction.
+  double prior_inlier_margin = 0.02;
   int candidate_peaks = 8;          // strongest planes of the first layer checked against the prior
   // A plane parallel to the strongest agreeing one and below it (the floor under a box top)
   // is taken instead when it holds at least this fraction of the strongest one's votes.
