@@ -14,3 +14,7 @@ if(PCL_FOUND)
   target_include_directories(bench_floor SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_link_libraries(bench_floor PRIVATE ${PCL_LIBRARIES})
 endif()
+
+# The egocentric occupancy grid: one update from a frame's points, one move with a shift.
+add_executable(bench_grid bench_grid.cpp)
+target_link_libraries(bench_grid PRIVATE stereowalk_mapping benchmark::benchmark stereowalk_warnings)
