@@ -18,3 +18,8 @@ endif()
 # The egocentric occupancy grid: one update from a frame's points, one move with a shift.
 add_executable(bench_grid bench_grid.cpp)
 target_link_libraries(bench_grid PRIVATE stereowalk_mapping benchmark::benchmark stereowalk_warnings)
+
+# One A* plan on the 100 x 100 grid, the potential field.
+add_executable(bench_plan bench_plan.cpp)
+target_link_libraries(bench_plan PRIVATE stereowalk_planning benchmark::benchmark
+  stereowalk_warnings)

@@ -22,5 +22,6 @@ void add_cosim_command(CLI::App& app);
 void add_link_command(CLI::App& app);
 void add_floor_command(CLI::App& app);
 void add_evaluate_floor_command(CLI::App& app);
+void add_plan_command(CLI::App& app);
 
 }  // namespace stereowalk::cli

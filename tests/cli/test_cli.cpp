@@ -330,4 +330,67 @@ TEST_F(CliTest, EvaluateFloorWritesTheFigure) {
   EXPECT_NE(bad.out.find("--scenes"), std::string::npos) << bad.out;
 }
 
+TEST_F(CliTest, PlanOnMovingAiAndMapServerMaps) {
+  const std::string data = std::string(STEREOWALK_TEST_DATA) + "/movingai/";
+  // Every problem of a scenario at its optimal length (exit 0), with totals.
+  const CmdResult scen = run("plan --map " + data + "arena.map --scen " + data +
+                             "arena.map.scen --no-potential --json");
+  ASSERT_EQ(scen.status, 0) << scen.out.substr(0, 2000);
+  const auto j = nlohmann::json::parse(scen.out);
+  EXPECT_EQ(j["total"]["problems"], 160);
+  EXPECT_EQ(j["total"]["mismatches"], 0);
+  EXPECT_EQ(j["problems"].size(), 160u);
+  EXPECT_NEAR(j["problems"][2]["length"].get<double>(), 3.41421, 1e-4);
+
+  // One path with the potential, drawn.
+  const fs::path png = dir_ / "plan.png";
+  const CmdResult one = run("plan --map " + data + "den312d.map --start 10,10 --goal 50,70 --png " +
+                            png.string() + " --json");
+  ASSERT_EQ(one.status, 0) << one.out;
+  const auto p = nlohmann::json::parse(one.out);
+  EXPECT_EQ(p["status"], "found");
+  EXPECT_LE(p["waypoint_length"].get<double>(), p["length"].get<double>());
+  EXPECT_TRUE(fs::exists(png));
+
+  // A map_server map in metres: a 2 m x 2 m room with a wall in the middle, the goal behind it.
+  std::ofstream(dir_ / "room.pgm", std::ios::binary) << [] {
+    std::string pgm = "P5\n50 50\n255\n";
+    for (int row = 0; row < 50; ++row)
+      for (int col = 0; col < 50; ++col)
+        pgm += static_cast<char>((col == 25 && row > 10) ? 0 : 254);
+    return pgm;
+  }();
+  const std::string yaml = write_file("room.yaml",
+      "image: room.pgm\nresolution: 0.04\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+      "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const CmdResult room = run("plan --map " + yaml + " --start 0.3,0.3 --goal 1.7,0.3 --json");
+  ASSERT_EQ(room.status, 0) << room.out;
+  const auto r = nlohmann::json::parse(room.out);
+  EXPECT_EQ(r["status"], "found");
+  EXPECT_GT(r["length"].get<double>(), 2.5);  // around the wall's top end, not through it
+
+  // Unreachable: exit 1 with a clear status.
+  const CmdResult boxed = run("plan --map " + data + "arena.map --start 1,11 --goal 0,0 --json");
+  EXPECT_EQ(boxed.status, 1) << boxed.out;
+  EXPECT_NE(boxed.out.find("goal_blocked"), std::string::npos) << boxed.out;
+}
+
+TEST_F(CliTest, PlanRejectsBadInput) {
+  const std::string data = std::string(STEREOWALK_TEST_DATA) + "/movingai/";
+  const auto rejected = [&](const std::string& args, const std::string& expect) {
+    const CmdResult r = run("plan " + args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(expect), std::string::npos) << "message lacks '" << expect << "':\n"
+                                                     << r.out;
+  };
+  rejected("--start 1,1 --goal 2,2", "--map");
+  rejected("--map " + (dir_ / "none.map").string() + " --start 1,1 --goal 2,2", "none.map");
+  rejected("--map " + data + "arena.map --start 1x1 --goal 2,2", "--start");
+  rejected("--map " + data + "arena.map --goal 2,2", "--start");
+  rejected("--map " + data + "arena.map --start 900,1 --goal 2,2", "outside the map");
+  rejected("--map " + data + "arena.map --scen " + data + "den312d.map.scen", "map");
+  rejected("--map " + data + "arena.map --start 1,11 --goal 2,2 --d0 -1", "--d0");
+  rejected("--map " + data + "arena.map.scen --start 1,1 --goal 2,2", ".yaml");
+}
+
 }  // namespace
