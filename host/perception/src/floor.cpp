@@ -406,7 +406,7 @@ FloorEstimate FloorExtractor::extract(std::span<const geometry::CameraPoint> poi
       for (int i = 0; i < settings_.refine_iterations; ++i) refined = refine(points, refined);
       const double refined_fraction = inlier_fraction(points, refined);
       if (!points.empty() && settings_.refine_iterations > 0 &&
-          refined_fraction >= prior_fraction &&
+          refined_fraction > prior_fraction &&
           geometry::normal_angle(refined, prior->floor) <= prior->max_normal_angle &&
           std::abs(refined.distance - prior->floor.distance) <= prior->max_height_error) {
         estimate.source = FloorSource::kRefinedPrior;
