@@ -41,6 +41,9 @@ Eigen::Vector2d parse_point(const std::string& text, const char* option) {
   if (!(in >> x >> comma >> y) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(x) ||
       !std::isfinite(y))
     throw InputError(std::string(option) + ": expected X,Y (two numbers), got '" + text + "'");
+  if (std::abs(x) > 1e7 || std::abs(y) > 1e7)
+    throw InputError(std::string(option) + ": " + text +
+                     " is too far from any map (|X|, |Y| <= 1e7)");
   return {x, y};
 }
 
@@ -82,6 +85,11 @@ void run_plan(const PlanOptions& o) {
                          std::to_string(p.map_width) + "x" + std::to_string(p.map_height) +
                          " map, " + o.map.string() + " is " + std::to_string(map.width) + "x" +
                          std::to_string(map.height));
+      for (const auto& [c, what] : {std::pair{p.start, "start"}, std::pair{p.goal, "goal"}})
+        if (!map.contains(c.x(), c.y()) || map.at(c.x(), c.y()) >= 0.65f)
+          throw InputError(o.scen.string() + ": problem " + std::to_string(i + 1) + ": the " +
+                           what + " (" + std::to_string(c.x()) + ", " + std::to_string(c.y()) +
+                           ") is " + (map.contains(c.x(), c.y()) ? "blocked" : "outside the map"));
       const auto t0 = Clock::now();
       const planning::PlanResult r = planner.plan(map, p.start, p.goal);
       const double t = ms(Clock::now() - t0);

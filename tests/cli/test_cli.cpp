@@ -391,6 +391,10 @@ TEST_F(CliTest, PlanRejectsBadInput) {
   rejected("--map " + data + "arena.map --scen " + data + "den312d.map.scen", "map");
   rejected("--map " + data + "arena.map --start 1,11 --goal 2,2 --d0 -1", "--d0");
   rejected("--map " + data + "arena.map.scen --start 1,1 --goal 2,2", ".yaml");
+  rejected("--map " + data + "arena.map --start 1,11 --goal 4294967299,0", "--goal");
+  const std::string scen =
+      write_file("bad.scen", "version 1\n0\tarena.map\t49\t49\t1\t11\t60\t2\t9\n");
+  rejected("--map " + data + "arena.map --scen " + scen, "outside the map");
 }
 
 }  // namespace

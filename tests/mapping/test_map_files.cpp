@@ -200,6 +200,22 @@ TEST_F(MapFiles, RefusesBadFilesNamingThem) {
             std::string::npos);
 }
 
+// A header claiming more pixels than the file holds is refused before anything is allocated,
+// and '#' inside a file name is no comment.
+TEST_F(MapFiles, AHugeClaimIsRefusedAndHashesInNamesWork) {
+  write("huge.pgm", "P5 65535 65535 255\n\x01\x02");
+  const fs::path yaml = write("huge.yaml", "image: huge.pgm\nresolution: 0.05\n"
+                                           "origin: [0.0, 0.0, 0.0]\noccupied_thresh: 0.65\n"
+                                           "free_thresh: 0.196\n");
+  EXPECT_NE(read_error(yaml).find("truncated"), std::string::npos) << read_error(yaml);
+  mapping::GridMap map(3, 2, 0.05, 0.0f);
+  map.at(1, 1) = 1.0f;
+  mapping::write_map_server(dir_ / "a#b.yaml", map);
+  const mapping::GridMap back = mapping::read_map_server(dir_ / "a#b.yaml");
+  EXPECT_EQ(back.width, 3);
+  EXPECT_EQ(back.at(1, 1), 1.0f);
+}
+
 TEST_F(MapFiles, WriteFailsNamingTheFileAndLeavesNothing) {
   write("blocker", "a file where the directory should be");
   const mapping::GridMap map(3, 3, 0.05, 0.0f);

@@ -209,6 +209,37 @@ TEST(Planner, GoalOutsideTheGridThroughItsBorder) {
   EXPECT_EQ(planner.plan(map, {25, 25}, {120, 30}).status, planning::PlanStatus::kUnreachable);
 }
 
+// The straight rest toward a goal off the grid never runs back across the grid: a wall between
+// the robot and the goal's side makes it unreachable, not "found" through another border.
+TEST(Planner, AnOutsideGoalIsLeftTowardOnItsOwnSide) {
+  mapping::GridMap map(20, 20, 1.0, 0.0f);
+  for (int y = 0; y < 20; ++y) map.at(1, y) = 1.0f;
+  planning::Planner planner(shortest_paths());
+  EXPECT_EQ(planner.plan(map, {10, 10}, {-10, 10}).status, planning::PlanStatus::kUnreachable);
+  const auto r = planner.plan(map, {10, 10}, {30, -5});  // off two sides: either one will do
+  EXPECT_EQ(r.status, planning::PlanStatus::kFound);
+  EXPECT_TRUE(r.end.x() == 19 || r.end.y() == 0) << r.end.transpose();
+}
+
+// Garbage in the map or the settings never makes a NaN cost or a path through it.
+TEST(Planner, NanCellsAreUnknownAndHugeSettingsRefused) {
+  mapping::GridMap map(10, 1, 1.0, 0.0f);
+  map.at(5, 0) = std::numeric_limits<float>::quiet_NaN();
+  planning::PlannerSettings s = shortest_paths();
+  s.unknown = planning::UnknownCells::kBlocked;
+  EXPECT_NE(planning::Planner(s).plan(map, {0, 0}, {9, 0}).status, planning::PlanStatus::kFound);
+  s.unknown = planning::UnknownCells::kCost;
+  s.use_potential = true;
+  const auto r = planning::Planner(s).plan(map, {0, 0}, {9, 0});
+  EXPECT_EQ(r.status, planning::PlanStatus::kFound);
+  EXPECT_TRUE(std::isfinite(r.cost));
+  s.potential_gain = 1e39;
+  EXPECT_THROW(planning::Planner{s}, std::invalid_argument);
+  planning::Planner ok;
+  std::vector<float> negative(map.occupancy.size(), -1.0f);
+  EXPECT_THROW(ok.plan(map, negative, {0, 0}, {9, 0}), std::invalid_argument);
+}
+
 double clearance(const mapping::GridMap& map, const Eigen::Vector2i& c) {
   double best = std::numeric_limits<double>::infinity();
   for (int y = 0; y < map.height; ++y)

@@ -86,6 +86,17 @@ Plane<io::Rgb> render_grid(const GridMap& map, const GridPngOptions& options) {
     throw std::invalid_argument("render_grid: robot pose must be finite");
   for (const Eigen::Vector2d& p : options.path)
     if (!p.allFinite()) throw std::invalid_argument("render_grid: path points must be finite");
+  // Far-off points would make the rasterizer walk (and cast) absurd distances.
+  const Eigen::Vector2d extent = map.resolution * Eigen::Vector2d(map.width, map.height);
+  const Eigen::Vector2d centre = map.origin + 0.5 * extent;
+  const double reach = 10.0 * extent.norm();
+  for (const Eigen::Vector2d& p : options.path)
+    if ((p - centre).norm() > reach)
+      throw std::invalid_argument("render_grid: a path point lies far outside the map");
+  if (options.robot && (options.robot->position - centre).norm() > reach)
+    throw std::invalid_argument("render_grid: the robot lies far outside the map");
+  if (static_cast<long long>(std::max(map.width, map.height)) * options.pixels_per_cell > 1 << 15)
+    throw std::invalid_argument("render_grid: the picture would exceed 32768 pixels a side");
 
   const int ppc = options.pixels_per_cell;
   Plane<io::Rgb> image(map.width * ppc, map.height * ppc);

@@ -94,7 +94,8 @@ std::map<std::string, YamlEntry> parse_flat_yaml(const fs::path& path, const std
   while (std::getline(lines, raw)) {
     ++line_number;
     std::string_view line = raw;
-    // A comment starts at '#' outside quotes.
+    // A comment starts at '#' outside quotes, at the line's start or after white space (as in
+    // YAML: "a#b.pgm" is a name).
     char quote = 0;
     for (std::size_t i = 0; i < line.size(); ++i) {
       const char c = line[i];
@@ -102,7 +103,7 @@ std::map<std::string, YamlEntry> parse_flat_yaml(const fs::path& path, const std
         if (c == quote) quote = 0;
       } else if (c == '"' || c == '\'') {
         quote = c;
-      } else if (c == '#') {
+      } else if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
         line = line.substr(0, i);
         break;
       }
@@ -228,6 +229,11 @@ GrayImage read_pgm(const fs::path& path, const std::string& bytes) {
     throw io::IoError(path, "bad PGM maxval " + std::to_string(maxval));
   GrayImage image{static_cast<int>(width), static_cast<int>(height), {}};
   const std::size_t count = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  // The samples must be there before the image is allocated (a 20-byte header can claim 4 GB):
+  // at least one byte each in binary, two (digit and space) in ASCII.
+  if ((bytes.size() - std::min(pos, bytes.size())) / (binary ? 1 : 2) + 1 < count)
+    throw io::IoError(path, "truncated PGM: the header claims " + std::to_string(count) +
+                                " pixels, the file holds fewer");
   image.pixels.resize(count);
   const auto to_8bit = [maxval](long long v) {
     return static_cast<std::uint8_t>(maxval == 255 ? v : (v * 255 + maxval / 2) / maxval);
@@ -238,8 +244,9 @@ GrayImage read_pgm(const fs::path& path, const std::string& bytes) {
     ++pos;
     const std::size_t sample_bytes = maxval > 255 ? 2 : 1;
     if (bytes.size() - pos < count * sample_bytes)
-      throw io::IoError(path, "truncated PGM: " + std::to_string((bytes.size() - pos) / sample_bytes) +
-                                  " of " + std::to_string(count) + " pixels");
+      throw io::IoError(path, "truncated PGM: " +
+                                  std::to_string((bytes.size() - pos) / sample_bytes) + " of " +
+                                  std::to_string(count) + " pixels");
     const auto* data = reinterpret_cast<const unsigned char*>(bytes.data() + pos);
     for (std::size_t i = 0; i < count; ++i) {
       const long long v = sample_bytes == 1 ? data[i] : (data[2 * i] << 8) | data[2 * i + 1];

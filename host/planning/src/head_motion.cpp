@@ -22,6 +22,11 @@ Gaze choose_gaze(const mapping::GridMap& map, std::span<const std::uint32_t> las
                  std::span<const Eigen::Vector2i> path, const HeadMotionSettings& s) {
   if (last_update.size() != map.occupancy.size())
     throw std::invalid_argument("choose_gaze: last_update is not the map's size");
+  if (!(map.resolution > 0) || !(s.stale_frames > 0) || !(s.min_tilt <= s.max_tilt) ||
+      !(s.min_range >= 0 && s.min_range <= s.max_range) || !(s.max_pan >= 0))
+    throw std::invalid_argument(
+        "choose_gaze: needs a positive resolution and stale_frames, min_tilt <= max_tilt, "
+        "0 <= min_range <= max_range, max_pan >= 0");
   // What a cell offers: 1 when unknown, rising from 0 toward 1 with the frames since it was seen.
   const auto interest = [&](int x, int y) {
     const std::uint32_t t = last_update[map.index(x, y)];

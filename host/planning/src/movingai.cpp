@@ -26,7 +26,7 @@ mapping::GridMap read_movingai_map(const std::filesystem::path& path) {
     key.clear();
   }
   if (type != "octile") throw io::IoError(path, "not a MovingAI octile map (type '" + type + "')");
-  if (width <= 0 || height <= 0 || width > 1 << 14 || height > 1 << 14)
+  if (width <= 0 || height <= 0 || width > 1 << 13 || height > 1 << 13)
     throw io::IoError(path, "bad map size " + std::to_string(width) + "x" + std::to_string(height));
   mapping::GridMap map(width, height, 1.0, 1.0f);
   for (int y = 0; y < height; ++y) {
@@ -67,7 +67,8 @@ std::vector<ScenarioProblem> read_movingai_scen(const std::filesystem::path& pat
     try {
       std::size_t used = 0;
       p.optimal_length = std::stod(length, &used);
-      if (used != length.size()) throw std::invalid_argument(length);
+      if (used != length.size() || !std::isfinite(p.optimal_length) || p.optimal_length < 0)
+        throw std::invalid_argument(length);
     } catch (const std::exception&) {
       throw io::IoError(path, "line " + std::to_string(number) + ": bad length '" + length + "'");
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -45,12 +46,13 @@ const char* plan_status_name(PlanStatus s) {
 }
 
 std::optional<std::string> PlannerSettings::check() const {
-  if (!(alpha >= 0) || !std::isfinite(alpha)) return "alpha must be >= 0";
+  // (Bounded so that the search's float arithmetic stays finite.)
+  if (!(alpha >= 0 && alpha <= 1e6)) return "alpha must be within 0..1e6";
   if (!(d0 > 0) || !std::isfinite(d0)) return "d0 must be positive (metres)";
   if (!(potential_radius >= 0) || !std::isfinite(potential_radius))
     return "potential_radius must be >= 0 (metres)";
-  if (!(potential_gain >= 0) || !std::isfinite(potential_gain))
-    return "potential_gain must be >= 0";
+  if (!(potential_gain >= 0 && potential_gain <= 1e6))
+    return "potential_gain must be within 0..1e6";
   if (!(obstacle_threshold > 0 && obstacle_threshold <= 1))
     return "obstacle_threshold must be in (0, 1]";
   if (!(unknown_occupancy >= 0 && unknown_occupancy <= 1))
@@ -64,7 +66,8 @@ std::vector<std::uint8_t> blocked_cells(const mapping::GridMap& map,
   const auto threshold = static_cast<float>(settings.obstacle_threshold);
   for (std::size_t i = 0; i < blocked.size(); ++i) {
     const float p = map.occupancy[i];
-    blocked[i] = p < 0.0f ? settings.unknown == UnknownCells::kBlocked : p >= threshold;
+    // Anything not in 0..1 (kUnknown, or NaN from a broken source) counts as unknown.
+    blocked[i] = !(p >= 0.0f) ? settings.unknown == UnknownCells::kBlocked : p >= threshold;
   }
   return blocked;
 }
@@ -77,7 +80,7 @@ std::vector<float> potential_field(const mapping::GridMap& map, const PlannerSet
   const auto threshold = static_cast<float>(settings.obstacle_threshold);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const float o = map.occupancy[i];
-    if (o < 0.0f)
+    if (!(o >= 0.0f))
       p[i] = settings.unknown == UnknownCells::kFree      ? 0.0f
              : settings.unknown == UnknownCells::kBlocked ? 1.0f
                                                           : static_cast<float>(
@@ -88,7 +91,8 @@ std::vector<float> potential_field(const mapping::GridMap& map, const PlannerSet
   // U(n) = max over offsets within the radius of w(offset) * P(n + offset), one offset at a
   // time over whole rows (vectorizes).
   std::vector<float> u(p);  // offset 0: w = 1
-  const int r = static_cast<int>(std::floor(settings.potential_radius / map.resolution));
+  const int r = static_cast<int>(std::min<double>(
+      std::floor(settings.potential_radius / map.resolution), std::max(w, h)));
   for (int oy = -r; oy <= r; ++oy)
     for (int ox = -r; ox <= r; ++ox) {
       if (ox == 0 && oy == 0) continue;
@@ -150,6 +154,9 @@ PlanResult Planner::plan(const mapping::GridMap& map, const std::vector<float>& 
   check_map(map);
   if (potential.size() != map.occupancy.size())
     throw std::invalid_argument("planner: the potential field is not the map's size");
+  for (const float u : potential)
+    if (!(u >= 0.0f && u <= 1e6f))
+      throw std::invalid_argument("planner: the potential field must be finite and >= 0");
   const std::vector<std::uint8_t> blocked = blocked_cells(map, settings_);
   if (!map.contains(start.x(), start.y()) || blocked[map.index(start.x(), start.y())]) {
     PlanResult r;
@@ -162,14 +169,16 @@ PlanResult Planner::plan(const mapping::GridMap& map, const std::vector<float>& 
   if (settings_.keep_margin) {
     // First without the cells closer than d0 to a blocked cell (start and goal stay open).
     std::vector<std::uint8_t> margin = blocked;
-    const int r = static_cast<int>(std::ceil(settings_.d0 / map.resolution));
+    const int r = static_cast<int>(std::min<double>(std::ceil(settings_.d0 / map.resolution),
+                                                    std::max(map.width, map.height)));
     const double r2 = (settings_.d0 / map.resolution) * (settings_.d0 / map.resolution);
     for (int y = 0; y < map.height; ++y)
       for (int x = 0; x < map.width; ++x) {
         if (!blocked[map.index(x, y)]) continue;
         for (int oy = -r; oy <= r; ++oy)
           for (int ox = -r; ox <= r; ++ox)
-            if (ox * ox + oy * oy < r2 && map.contains(x + ox, y + oy))
+            if (static_cast<double>(ox) * ox + static_cast<double>(oy) * oy < r2 &&
+                map.contains(x + ox, y + oy))
               margin[map.index(x + ox, y + oy)] = 1;
       }
     margin[map.index(start.x(), start.y())] = 0;
@@ -228,7 +237,12 @@ PlanResult Planner::search(const mapping::GridMap& map, const std::vector<float>
       if (!blocked[i]) least_potential = std::min(least_potential, potential[i]);
   const float per_step = gain > 0 && std::isfinite(least_potential) ? gain * least_potential : 0;
   const auto heuristic = [&](int x, int y) {
-    const int dx = goal.x() - x, dy = goal.y() - y;
+    // (In 64 bits: a goal far off the grid must not overflow.)
+    const auto difference = [](int a, int b) {
+      return static_cast<int>(
+          std::clamp<std::int64_t>(std::int64_t{a} - b, -(1 << 30), 1 << 30));
+    };
+    const int dx = difference(goal.x(), x), dy = difference(goal.y(), y);
     return result.goal_outside
                ? std::hypot(static_cast<float>(dx), static_cast<float>(dy))
                : octile(dx, dy) +
@@ -271,7 +285,11 @@ PlanResult Planner::search(const mapping::GridMap& map, const std::vector<float>
       reached = top.cell;
       break;
     }
-    if (result.goal_outside && (x == 0 || y == 0 || x == w - 1 || y == h - 1)) {
+    // A border cell leads out toward the goal only on the goal's side (else the straight rest
+    // would cross the grid again, through whatever is there).
+    const bool exit_toward_goal = (x == 0 && goal.x() < 0) || (y == 0 && goal.y() < 0) ||
+                                  (x == w - 1 && goal.x() >= w) || (y == h - 1 && goal.y() >= h);
+    if (result.goal_outside && exit_toward_goal) {
       const float total = top.g + hx;
       if (total < best_outside) {
         best_outside = total;
@@ -321,8 +339,9 @@ std::vector<Eigen::Vector2i> Planner::shortcut(const mapping::GridMap& map,
                                                const std::vector<std::uint8_t>& blocked,
                                                const std::vector<Eigen::Vector2i>& cells) const {
   if (cells.size() < 3) return cells;
-  // From each waypoint, the farthest path cell in a straight line that crosses no blocked cell
-  // and no cell of higher potential than the stretch of path it replaces.
+  // From each waypoint, along the path as far as a straight line crosses no blocked cell and no
+  // cell of higher potential than the stretch of path it replaces (the first failure ends the
+  // stretch: a later cell might pass again, but the walk is smooth enough without).
   std::vector<Eigen::Vector2i> waypoints{cells.front()};
   std::size_t i = 0;
   while (i + 1 < cells.size()) {

@@ -8,8 +8,8 @@
 //   h(n) = straight-line (octile when the goal is a cell of the grid) distance to the goal
 //
 // Lengths are in cells inside the search and in metres (times the map's resolution) outside.
-// With the potential off and alpha = 1 the search is optimal (the heuristic is admissible and
-// consistent). Beyond the paper: cells closer than d0 to a blocked cell are kept out of the
+// With the potential off, alpha = 1 and keep_margin off the search is optimal (the heuristic is
+// admissible and consistent). Beyond the paper: cells closer than d0 to a blocked cell are kept out of the
 // path when a path exists without them (keep_margin), so the margin is a guarantee, not just a
 // cost.
 #pragma once
@@ -92,7 +92,8 @@ class Planner {
   PlanResult plan(const mapping::GridMap& map, const Eigen::Vector2i& start,
                   const Eigen::Vector2i& goal);
   // The same with a potential field computed beforehand (potential_field of the same map and
-  // settings): the navigation loop computes it once per map update.
+  // settings): the navigation loop computes it once per map update. Throws
+  // std::invalid_argument for a field of another size or with values not finite and >= 0.
   PlanResult plan(const mapping::GridMap& map, const std::vector<float>& potential,
                   const Eigen::Vector2i& start, const Eigen::Vector2i& goal);
 
