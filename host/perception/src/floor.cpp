@@ -57,8 +57,8 @@ geometry::Plane3d plane_of(const HoughParameters& h) {
   return {Eigen::Vector3d(std::sin(h.theta), -c * std::cos(phi), -c * std::sin(phi)), h.d};
 }
 
-// A plane in float for the per-point loops, with each point's height sigma:
-// sigma_h = |n.p| * z * sigma_d / (f b), and |n.p| = |height - distance|.
+// A plane in float for the per-point loops, with each point's height sigma: p = (f b / d) ray,
+// so dp/dd = -p z / (f b) and sigma_h = |n.p| * z * sigma_d / (f b), |n.p| = |height - distance|.
 struct FastPlane {
   Eigen::Vector3f n;
   float d;
@@ -144,17 +144,6 @@ void FloorExtractor::check_pixel(const geometry::CameraPoint& p) const {
   if (!p.position.allFinite() || !(p.position.z() > 0))
     throw std::invalid_argument("floor: point at pixel (" + std::to_string(p.u) + ", " +
                                 std::to_string(p.v) + ") is not finite and in front of the camera");
-}
-
-double FloorExtractor::height_sigma(const Eigen::Vector3d& p,
-                                    const geometry::Plane3d& floor) const {
-  // p = (f b / disparity) * ray, so dp/d(disparity) = -p / disparity = -p z / (f b).
-  return std::abs(floor.normal.dot(p)) * p.z() / (camera_.fx * camera_.baseline) *
-         settings_.disparity_sigma;
-}
-
-bool FloorExtractor::on_floor(double height, double sigma) const {
-  return std::abs(height) <= std::max(settings_.floor_tolerance, settings_.sigmas * sigma);
 }
 
 LayerReport FloorExtractor::vote(const HoughLayer& layer,

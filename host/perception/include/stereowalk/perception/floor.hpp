@@ -168,11 +168,6 @@ class FloorExtractor {
   void classify(std::span<const geometry::CameraPoint> points, const geometry::Plane3d& floor,
                 std::vector<FloorPoint>& out);
 
-  // Whether a point of height h (metres) with this height sigma counts as floor (|h| within
-  // max(floor_tolerance, sigmas * sigma)); sigma_h of a camera-frame point over the floor.
-  bool on_floor(double height, double sigma) const;
-  double height_sigma(const Eigen::Vector3d& p, const geometry::Plane3d& floor) const;
-
   const FloorSettings& settings() const { return settings_; }
 
  private:
