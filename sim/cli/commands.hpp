@@ -23,5 +23,6 @@ void add_link_command(CLI::App& app);
 void add_floor_command(CLI::App& app);
 void add_evaluate_floor_command(CLI::App& app);
 void add_plan_command(CLI::App& app);
+void add_nav_command(CLI::App& app);
 
 }  // namespace stereowalk::cli

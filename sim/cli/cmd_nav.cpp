@@ -1,0 +1,168 @@
+// `stereowalk nav`: the closed navigation loop on a world (the paper's section VIII): the robot
+// walks to the goal seeing only through the simulated stereo head.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "stereowalk/io/atomic_file.hpp"
+#include "stereowalk/io/io_error.hpp"
+#include "stereowalk/mapping/map_files.hpp"
+#include "stereowalk/nav/nav_loop.hpp"
+
+#ifndef STEREOWALK_SOURCE_DIR
+#define STEREOWALK_SOURCE_DIR "."
+#endif
+
+namespace stereowalk::cli {
+
+namespace {
+
+struct NavOptions {
+  std::string world = "robodex";
+  std::uint64_t seed = 1;
+  std::string engine = "model";
+  int max_steps = 250;
+  int snapshot_every = 30;
+  std::filesystem::path out;
+  bool json = false;
+};
+
+nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w) {
+  const auto per_frame = [&](double total) { return m.frames ? total / static_cast<double>(m.frames) : 0.0; };
+  return {{"world", w.name},
+          {"status", m.status},
+          {"reached", m.reached},
+          {"distance_to_goal_m", m.distance_to_goal},
+          {"collisions", m.collisions},
+          {"min_clearance_m", m.min_clearance},
+          {"walked_length_m", m.walked_length},
+          {"shortest_length_m", m.shortest_length},
+          {"path_ratio", m.shortest_length > 0 ? m.walked_length / m.shortest_length : 0.0},
+          {"steps", m.steps},
+          {"frames", m.frames},
+          {"frames_processed", m.frames_processed},
+          {"images_dropped", m.images_dropped},
+          {"joints_dropped", m.joints_dropped},
+          {"floor_from_prior", m.floor_from_prior},
+          {"ms_per_frame",
+           {{"render", per_frame(m.times.render)},
+            {"stereo_model", per_frame(m.times.stereo)},
+            {"video", per_frame(m.times.video)},
+            {"host_perception", per_frame(m.times.perception)},
+            {"host_mapping", per_frame(m.times.mapping)},
+            {"host_planning", per_frame(m.times.planning)}}}};
+}
+
+void run_nav(const NavOptions& o) {
+  if (o.engine != "model")
+    throw InputError("--engine " + o.engine +
+                     ": the loop runs on the model engine only so far (rtl: issue 7, open)");
+  const nav::NavWorld world = nav::load_nav_world(
+      o.world, o.seed, std::filesystem::path(STEREOWALK_SOURCE_DIR) / "configs" / "worlds");
+  nav::NavSettings settings;
+  settings.seed = o.seed;
+  settings.max_steps = o.max_steps;
+  nav::NavRun run(world, settings);
+
+  io::OutputSet outputs(o.out.empty() ? std::filesystem::path(".") : o.out);
+  std::vector<std::pair<std::string, mapping::GridMap>> snapshots;
+  std::vector<std::vector<Eigen::Vector2d>> snapshot_plans;
+  std::vector<Eigen::Vector3d> snapshot_poses;
+  const bool progress = !o.json && isatty(STDERR_FILENO);
+  while (run.advance()) {
+    const auto& m = run.metrics();
+    if (!o.out.empty() && m.frames % static_cast<std::uint64_t>(o.snapshot_every) == 0) {
+      char name[64];
+      std::snprintf(name, sizeof name, "snapshots/grid_%05llu.png",
+                    static_cast<unsigned long long>(m.frames));
+      snapshots.emplace_back(name, run.map());
+      snapshot_plans.push_back(run.plan());
+      snapshot_poses.push_back(run.estimated_pose());
+    }
+    if (progress)
+      std::fprintf(stderr, "\rnav: frame %5llu, step %4llu/%d, %.2f m to the goal   ",
+                   static_cast<unsigned long long>(m.frames),
+                   static_cast<unsigned long long>(m.steps), o.max_steps, m.distance_to_goal);
+  }
+  if (progress) std::fprintf(stderr, "\n");
+  const nav::NavMetrics& m = run.metrics();
+  const nlohmann::json j = metrics_json(m, world);
+
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out / "snapshots");
+    for (std::size_t i = 0; i < snapshots.size(); ++i) {
+      mapping::GridPngOptions png;
+      png.path = snapshot_plans[i];
+      png.robot = mapping::RobotPose2d{snapshot_poses[i].head<2>(), snapshot_poses[i].z()};
+      outputs.add(snapshots[i].first, [&, i](const auto& path) {
+        mapping::write_grid_png(path, snapshots[i].second, png);
+      });
+    }
+    outputs.add("metrics.json", [&](const auto& path) {
+      std::ofstream out(path);
+      out << j.dump(2) << "\n";
+      if (!out) throw io::IoError(path, "write failed");
+    });
+    outputs.add("trajectory.csv", [&](const auto& path) {
+      std::ofstream out(path);
+      out << "frame,true_x,true_y,true_yaw,est_x,est_y,est_yaw,head_pan,head_tilt,clearance\n";
+      for (const auto& t : run.trajectory())
+        out << t.frame << ',' << t.truth.x() << ',' << t.truth.y() << ',' << t.truth.z() << ','
+            << t.estimate.x() << ',' << t.estimate.y() << ',' << t.estimate.z() << ','
+            << t.head_pan << ',' << t.head_tilt << ',' << t.clearance << '\n';
+      if (!out) throw io::IoError(path, "write failed");
+    });
+    const mapping::GridMap final_map = run.map();
+    outputs.add("map.yaml", [&](const auto& path) {
+      // write_map_server writes the PGM beside the YAML under the YAML's own name.
+      mapping::write_map_server(path, final_map);
+    });
+    mapping::GridPngOptions png;
+    png.path = run.plan();
+    png.robot = mapping::RobotPose2d{run.estimated_pose().head<2>(), run.estimated_pose().z()};
+    outputs.add("map.png",
+                [&](const auto& path) { mapping::write_grid_png(path, final_map, png); });
+    outputs.commit();
+  }
+  if (o.json) {
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("nav: %s: %s after %llu steps (%llu frames), %.2f m from the goal; %d collisions, "
+                "closest %.3f m; walked %.2f m, shortest path %.2f m\n",
+                world.name.c_str(), m.status.c_str(), static_cast<unsigned long long>(m.steps),
+                static_cast<unsigned long long>(m.frames), m.distance_to_goal, m.collisions,
+                m.min_clearance, m.walked_length, m.shortest_length);
+    if (!o.out.empty()) std::printf("  wrote metrics.json, trajectory.csv, map.yaml + map.pgm, "
+                                    "map.png, snapshots/ to %s\n", o.out.string().c_str());
+  }
+  if (!m.reached) throw CLI::RuntimeError(1);
+}
+
+}  // namespace
+
+void add_nav_command(CLI::App& app) {
+  auto opts = std::make_shared<NavOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "nav", "Walk the simulated robot to the goal of a world, seeing through the stereo head");
+  cmd->add_option("--world", opts->world, "robodex, random (with --seed), or a world YAML file");
+  cmd->add_option("--seed", opts->seed, "Seed of the robot's noise (and of a random world)");
+  cmd->add_option("--engine", opts->engine, "The stereo engine: model")
+      ->check(CLI::IsMember({"model", "rtl"}));
+  cmd->add_option("--max-steps", opts->max_steps, "Give up after this many steps")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--snapshot-every", opts->snapshot_every, "Frames between grid snapshots")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--out", opts->out, "Write metrics, trajectory, map and snapshots here");
+  cmd->add_flag("--json", opts->json, "Print the metrics as one JSON line");
+  cmd->callback([opts] { run_nav(*opts); });
+}
+
+}  // namespace stereowalk::cli

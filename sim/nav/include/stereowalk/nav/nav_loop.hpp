@@ -1,0 +1,100 @@
+// The closed navigation loop (paper, section VIII), frame by frame: the simulated robot at its
+// true pose, both cameras rendered, disparity on the engine model, the BT.656 stream to the host;
+// on the host (the same code a real robot runs) video decode, frame sync with the joint
+// samples, odometry, floor extraction with the kinematic prior, the occupancy grid, A* on the
+// potential field, head motion; walking and head commands back to the robot.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stereowalk/hls/plane.hpp"
+#include "stereowalk/mapping/grid_map.hpp"
+#include "stereowalk/mapping/occupancy_grid.hpp"
+#include "stereowalk/nav/nav_world.hpp"
+#include "stereowalk/planning/planner.hpp"
+
+namespace stereowalk::nav {
+
+struct NavSettings {
+  std::uint64_t seed = 1;
+  int max_steps = 250;                    // the walk ends after this many steps
+  double calibration_error_rad = 0.0087;  // each joint sensor off by +- this (0.5 degree)
+  int supersample = 2;                    // the renderer's, per pixel side
+  double body_radius = 0.08;              // metres: the body's footprint, for collisions
+  double foot_radius = 0.045;             // metres: a foot's footprint
+  int replan_frames = 5;                  // plan again at least this often
+  int give_up_plans = 30;                 // consecutive plans without a path: unreachable
+  planning::PlannerSettings planner = [] {
+    planning::PlannerSettings s;
+    s.d0 = 0.15;
+    s.potential_radius = 0.3;
+    s.unknown = planning::UnknownCells::kCost;
+    return s;
+  }();
+  mapping::OccupancyGridSettings grid;
+};
+
+// One frame of the walk (the truth and what the host believed).
+struct TrajectoryPoint {
+  std::uint64_t frame = 0;
+  Eigen::Vector3d truth = Eigen::Vector3d::Zero();     // stance centre x, y, yaw
+  Eigen::Vector3d estimate = Eigen::Vector3d::Zero();  // the same from odometry
+  double head_pan = 0, head_tilt = 0;
+  double clearance = 0;  // of the true body position, metres
+};
+
+struct StageTimes {  // milliseconds, summed over the run
+  double render = 0, stereo = 0, video = 0, perception = 0, mapping = 0, planning = 0;
+};
+
+struct NavMetrics {
+  std::string status = "walking";  // reached, max_steps, unreachable
+  bool reached = false;            // the true position within goal_radius of the goal
+  double distance_to_goal = 0;     // true, metres, at the end
+  int collisions = 0;              // body positions (frames) and foot landings overlapping a box
+  double min_clearance = 0;        // of the true body footprint over the walk, metres
+  double walked_length = 0;        // true stance-centre path, metres
+  double shortest_length = 0;      // shortest collision-free path in the true world, metres
+  std::uint64_t steps = 0, frames = 0;
+  std::uint64_t images_dropped = 0, joints_dropped = 0;  // FrameSync's counts
+  std::uint64_t frames_processed = 0;                    // paired and through perception
+  std::uint64_t floor_from_prior = 0;  // frames whose floor was the kinematic prior
+  StageTimes times;
+};
+
+class NavRun {
+ public:
+  // Throws std::invalid_argument for bad settings.
+  NavRun(NavWorld world, NavSettings settings);
+  ~NavRun();
+  NavRun(const NavRun&) = delete;
+  NavRun& operator=(const NavRun&) = delete;
+
+  // One camera frame; false once the walk has ended (metrics().status says why).
+  bool advance();
+  bool done() const;
+
+  const NavMetrics& metrics() const;
+  const std::vector<TrajectoryPoint>& trajectory() const;
+  const NavWorld& world() const;
+  // The host's map now, in the world frame as the host believes it (origin shifted by the
+  // estimated position), and the current plan's waypoints (world metres, estimated).
+  mapping::GridMap map() const;
+  const std::vector<Eigen::Vector2d>& plan() const;
+  Eigen::Vector3d estimated_pose() const;  // x, y, yaw
+  // The last rendered left image and its disparity in pixels (+inf none), for pictures.
+  const Plane<std::uint8_t>& left_image() const;
+  const Plane<float>& disparity() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace stereowalk::nav

@@ -1,0 +1,333 @@
+#include "stereowalk/nav/nav_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+#include "stereowalk/geometry/stereo_camera.hpp"
+#include "stereowalk/hls/stereo_model.hpp"
+#include "stereowalk/kinematics/floor_plane.hpp"
+#include "stereowalk/kinematics/frame_sync.hpp"
+#include "stereowalk/kinematics/humanoid_model.hpp"
+#include "stereowalk/kinematics/odometry.hpp"
+#include "stereowalk/kinematics/planar_pose.hpp"
+#include "stereowalk/perception/edge_filter.hpp"
+#include "stereowalk/perception/floor.hpp"
+#include "stereowalk/planning/head_motion.hpp"
+#include "stereowalk/robot/robot.hpp"
+#include "stereowalk/scene/renderer.hpp"
+#include "stereowalk/video/bt656.hpp"
+
+namespace stereowalk::nav {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+double wrap(double a) {
+  a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
+  if (a <= 0) a += 2 * std::numbers::pi;
+  return a - std::numbers::pi;
+}
+
+// The stance centre of a robot standing on `support` at world_from_support: halfway between the
+// feet when they stand side by side (robot::Robot's definition).
+Eigen::Vector3d stance(const kinematics::HumanoidModel& model,
+                       const Eigen::Isometry3d& world_from_support, kinematics::Foot support) {
+  const double side = support == kinematics::Foot::kLeft ? -model.hip_offset_y
+                                                         : model.hip_offset_y;
+  const Eigen::Vector3d p = world_from_support * Eigen::Vector3d(0, side, 0);
+  return {p.x(), p.y(), kinematics::yaw_of(world_from_support)};
+}
+
+// The shortest collision-free path in the true world for a body of `radius`: the world's box
+// footprints on a 2 cm grid, widened by the radius, A* without potential.
+double shortest_true_path(const NavWorld& w, double radius) {
+  constexpr double kCell = 0.02;
+  Eigen::Vector2d lo = w.start.cwiseMin(w.goal) - Eigen::Vector2d(1.0, 1.0);
+  Eigen::Vector2d hi = w.start.cwiseMax(w.goal) + Eigen::Vector2d(1.0, 1.0);
+  const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) / kCell));
+  const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) / kCell));
+  mapping::GridMap map(width, height, kCell, 0.0f);
+  map.origin = lo;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      if (clearance(w.world, map.centre_of(x, y)) < radius) map.at(x, y) = 1.0f;
+  planning::PlannerSettings s;
+  s.use_potential = false;
+  s.keep_margin = false;
+  s.shortcuts = true;
+  planning::Planner planner(s);
+  const Eigen::Vector2i a = map.cell_of(w.start), b = map.cell_of(w.goal);
+  if (!map.contains(a.x(), a.y()) || !map.contains(b.x(), b.y())) return 0.0;
+  map.at(a.x(), a.y()) = map.at(b.x(), b.y()) = 0.0f;
+  const auto r = planner.plan(map, a, b);
+  return r.status == planning::PlanStatus::kFound ? r.waypoint_length : 0.0;
+}
+
+}  // namespace
+
+struct NavRun::State {
+  NavWorld world;
+  NavSettings settings;
+  kinematics::HumanoidModel model;
+  robot::RobotSettings robot_settings;
+  std::unique_ptr<robot::Robot> robot;
+  geometry::StereoCamera camera;
+  scene::SensorModel sensor;
+  video::Bt656Decoder decoder;
+  kinematics::FrameSync<video::VideoFrame> sync;
+  std::unique_ptr<kinematics::Odometry> odometry;
+  std::map<std::uint16_t, std::pair<Eigen::Isometry3d, kinematics::Foot>> support_history;
+  std::map<std::uint16_t, video::VideoFrame> rendered;  // decoded, waiting for delivery
+  perception::FloorExtractor floor;
+  perception::EdgeFilter edges;
+  mapping::OccupancyGrid grid;
+  planning::Planner planner;
+  Eigen::Vector3d grid_pose = Eigen::Vector3d::Zero();  // where the grid is centred (estimate)
+  std::vector<Eigen::Vector2d> plan;                    // world, estimated
+  planning::Gaze gaze;
+  int frames_since_plan = 1 << 20;
+  int failed_plans = 0;
+  NavMetrics metrics;
+  std::vector<TrajectoryPoint> trajectory;
+  Eigen::Vector3d last_truth = Eigen::Vector3d::Zero();
+  bool finished = false;
+  Plane<std::uint8_t> left;
+  Plane<float> disparity;
+  std::vector<geometry::CameraPoint> points, kept;
+  std::vector<perception::FloorPoint> classified;
+
+  State(NavWorld w, NavSettings s)
+      : world(std::move(w)),
+        settings(s),
+        camera(scene::stereo_camera(scene::CameraRig{}, 0.45, std::numbers::pi / 6)),
+        floor(camera),
+        edges(camera),
+        grid(settings.grid),
+        planner(settings.planner) {}
+};
+
+NavRun::NavRun(NavWorld world, NavSettings settings)
+    : s_(std::make_unique<State>(std::move(world), settings)) {
+  State& s = *s_;
+  if (s.settings.max_steps < 1) throw std::invalid_argument("nav: max_steps must be >= 1");
+  if (s.settings.supersample < 1) throw std::invalid_argument("nav: supersample must be >= 1");
+  s.camera.camera_height.reset();
+  s.camera.camera_pitch.reset();
+  s.sensor.supersample = s.settings.supersample;
+  s.robot_settings.seed = s.settings.seed;
+  s.robot_settings.calibration_error_rad = s.settings.calibration_error_rad;
+  s.robot_settings.start_x = s.world.start.x();
+  s.robot_settings.start_y = s.world.start.y();
+  s.robot_settings.start_yaw = s.world.start_yaw;
+  s.robot_settings.record_delivery_log = false;
+  s.robot = std::make_unique<robot::Robot>(s.model, s.robot_settings);
+  s.odometry = std::make_unique<kinematics::Odometry>(
+      s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
+  s.grid_pose = stance(s.model, s.odometry->world_from_support_foot(),
+                       s.odometry->support_foot());
+  s.last_truth = stance(s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
+  s.metrics.shortest_length = shortest_true_path(s.world, s.settings.body_radius);
+  s.metrics.min_clearance = std::numeric_limits<double>::infinity();
+}
+
+NavRun::~NavRun() = default;
+
+bool NavRun::done() const { return s_->finished; }
+const NavMetrics& NavRun::metrics() const { return s_->metrics; }
+const std::vector<TrajectoryPoint>& NavRun::trajectory() const { return s_->trajectory; }
+const NavWorld& NavRun::world() const { return s_->world; }
+const std::vector<Eigen::Vector2d>& NavRun::plan() const { return s_->plan; }
+Eigen::Vector3d NavRun::estimated_pose() const { return s_->grid_pose; }
+const Plane<std::uint8_t>& NavRun::left_image() const { return s_->left; }
+const Plane<float>& NavRun::disparity() const { return s_->disparity; }
+
+mapping::GridMap NavRun::map() const {
+  mapping::GridMap m = s_->grid.snapshot();
+  m.origin += s_->grid_pose.head<2>();
+  return m;
+}
+
+bool NavRun::advance() {
+  State& s = *s_;
+  if (s.finished) return false;
+  NavMetrics& m = s.metrics;
+
+  // ---- The world: one frame of the robot, both cameras, the engine, the video stream ----
+  s.robot->advance();
+  ++m.frames;
+  const std::uint16_t frame_number = s.robot->frame_number();
+  auto t = Clock::now();
+  const scene::RenderedPair pair =
+      scene::render(s.world.world, s.robot->camera_rig(), s.sensor, s.settings.seed ^ m.frames);
+  m.times.render += ms_since(t);
+  t = Clock::now();
+  const hls::DisparityFrame disparity =
+      hls::compute_disparity(pair.left, pair.right, hls::EngineParams::defaults());
+  m.times.stereo += ms_since(t);
+  t = Clock::now();
+  video::FrameHeader header;
+  header.frame_number = frame_number;
+  s.decoder.push(video::encode_frame(header, disparity));
+  while (auto decoded = s.decoder.next_frame())
+    s.rendered.emplace(decoded->header.frame_number, std::move(*decoded));
+  m.times.video += ms_since(t);
+  s.left = pair.left;
+  s.disparity = hls::disparity_to_float(disparity);
+
+  // ---- The host: joint samples, images, pairs ----
+  t = Clock::now();
+  std::vector<kinematics::SyncedFrame<video::VideoFrame>> pairs;
+  for (const kinematics::JointSample& j : s.robot->take_delivered_joints()) {
+    s.odometry->update(j);
+    s.support_history[j.frame_number] = {s.odometry->world_from_support_foot(),
+                                         s.odometry->support_foot()};
+    if (auto p = s.sync.push_joints(j)) pairs.push_back(std::move(*p));
+  }
+  for (const std::uint16_t f : s.robot->take_delivered_image_frames()) {
+    auto it = s.rendered.find(f);
+    if (it == s.rendered.end()) continue;
+    video::VideoFrame frame = std::move(it->second);
+    s.rendered.erase(it);
+    if (auto p = s.sync.push_image(f, std::move(frame))) pairs.push_back(std::move(*p));
+  }
+  // Frames whose image was lost: nothing will ask for them.
+  while (!s.rendered.empty() &&
+         kinematics::frame_difference(frame_number, s.rendered.begin()->first) > 30)
+    s.rendered.erase(s.rendered.begin());
+  while (!s.support_history.empty() &&
+         kinematics::frame_difference(frame_number, s.support_history.begin()->first) > 60)
+    s.support_history.erase(s.support_history.begin());
+
+  // The grid follows the estimated stance centre (equations 1 and 2 inside).
+  const Eigen::Vector3d pose =
+      stance(s.model, s.odometry->world_from_support_foot(), s.odometry->support_foot());
+  s.grid.move(pose.x() - s.grid_pose.x(), pose.y() - s.grid_pose.y(),
+              wrap(pose.z() - s.grid_pose.z()));
+  s.grid_pose = pose;
+
+  for (auto& p : pairs) {
+    const auto history = s.support_history.find(p.frame_number);
+    if (history == s.support_history.end()) continue;
+    const Eigen::Isometry3d foot_from_camera =
+        kinematics::foot_from_camera(s.model, p.joints.angles, p.joints.support_foot);
+    const Eigen::Isometry3d world_from_camera = history->second.first * foot_from_camera;
+    geometry::disparity_to_points(p.image.disparity, s.camera, 0, s.points);
+    s.edges.apply(s.points, s.kept);
+    const perception::FloorEstimate e = s.floor.extract(
+        s.kept, perception::KinematicPrior{kinematics::floor_in_camera(foot_from_camera)});
+    if (e.source == perception::FloorSource::kNone) continue;
+    m.floor_from_prior += e.source != perception::FloorSource::kExtracted;
+    s.floor.classify(s.kept, e.floor, s.classified);
+    const auto tm = Clock::now();
+    // The floor frame in the grid: at the camera's foot point, along its view direction.
+    const Eigen::Vector3d forward = world_from_camera.linear().col(2);
+    Eigen::Isometry2d grid_from_floor = Eigen::Isometry2d::Identity();
+    grid_from_floor.linear() =
+        Eigen::Rotation2Dd(std::atan2(forward.y(), forward.x())).toRotationMatrix();
+    grid_from_floor.translation() =
+        world_from_camera.translation().head<2>() - s.grid_pose.head<2>();
+    s.grid.update(s.classified, grid_from_floor, static_cast<std::uint32_t>(m.frames));
+    m.times.mapping += ms_since(tm);
+    ++m.frames_processed;
+  }
+  m.times.perception += ms_since(t);
+  const auto& counters = s.sync.counters();
+  m.images_dropped = counters.images_dropped.total();
+  m.joints_dropped = counters.joints_dropped.total();
+
+  // ---- Planning, walking and the head ----
+  t = Clock::now();
+  const double to_goal_estimated = (s.world.goal - s.grid_pose.head<2>()).norm();
+  const bool reached_estimate = to_goal_estimated <= s.world.goal_radius;
+  if (!s.robot->walking() && !reached_estimate) {
+    if (++s.frames_since_plan >= 1 || s.plan.empty()) {
+      mapping::GridMap map = s.grid.snapshot();
+      // The robot stands on its own cells: free, whatever the camera (which cannot see under
+      // the robot) last made of them.
+      const int body = static_cast<int>(std::ceil(s.settings.body_radius / map.resolution));
+      const Eigen::Vector2i start = map.cell_of(Eigen::Vector2d::Zero());
+      for (int oy = -body; oy <= body; ++oy)
+        for (int ox = -body; ox <= body; ++ox)
+          if (map.contains(start.x() + ox, start.y() + oy) &&
+              map.resolution * std::hypot(ox, oy) <= s.settings.body_radius)
+            map.at(start.x() + ox, start.y() + oy) = 0.0f;
+      const Eigen::Vector2i goal = map.cell_of(s.world.goal - s.grid_pose.head<2>());
+      const planning::PlanResult r = s.planner.plan(map, start, goal);
+      s.frames_since_plan = 0;
+      s.plan.clear();
+      for (const auto& c : r.waypoints) s.plan.push_back(map.centre_of(c.x(), c.y()) +
+                                                         s.grid_pose.head<2>());
+      const bool found = r.status == planning::PlanStatus::kFound ||
+                         r.status == planning::PlanStatus::kFoundInsideMargin;
+      s.failed_plans = found ? 0 : s.failed_plans + 1;
+      s.gaze = planning::choose_gaze(map, s.grid.last_updates(),
+                                     static_cast<std::uint32_t>(m.frames), Eigen::Vector2d::Zero(),
+                                     s.grid_pose.z(), r.cells);
+      s.robot->set_head(s.gaze.pan, s.gaze.tilt);
+    }
+    // The next step: toward the first waypoint at least 10 cm away (or the goal).
+    Eigen::Vector2d target = s.world.goal;
+    for (const Eigen::Vector2d& w : s.plan)
+      if ((w - s.grid_pose.head<2>()).norm() >= 0.10) {
+        target = w;
+        break;
+      }
+    if (s.plan.size() < 2 && s.failed_plans > 0) target = s.grid_pose.head<2>();  // no way
+    const Eigen::Vector2d d = target - s.grid_pose.head<2>();
+    const double heading_error = wrap(std::atan2(d.y(), d.x()) - s.grid_pose.z());
+    const double c = std::cos(s.grid_pose.z()), sn = std::sin(s.grid_pose.z());
+    const Eigen::Vector2d local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
+    robot::StepCommand step;
+    step.turn = heading_error;
+    if (std::abs(heading_error) < 0.35 && d.norm() > 0.02) {
+      step.forward = std::clamp(local.x(), 0.0, d.norm());
+      step.sideways = local.y();
+    }
+    if (d.norm() > 0.02 || std::abs(heading_error) > 0.05) s.robot->queue_step(step);
+  }
+  m.times.planning += ms_since(t);
+
+  // ---- The truth: collisions, clearance, the walked path ----
+  const Eigen::Vector3d truth =
+      stance(s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
+  const Eigen::Vector2d body = s.robot->world_from_body().translation().head<2>();
+  const double body_clearance = clearance(s.world.world, body) - s.settings.body_radius;
+  m.min_clearance = std::min(m.min_clearance, body_clearance);
+  if (body_clearance < 0) ++m.collisions;
+  if (s.robot->steps_completed() != m.steps) {
+    m.steps = s.robot->steps_completed();
+    for (const auto foot : {kinematics::Foot::kLeft, kinematics::Foot::kRight}) {
+      const Eigen::Vector2d f = s.robot->world_from_foot(foot).translation().head<2>();
+      if (clearance(s.world.world, f) < s.settings.foot_radius) ++m.collisions;
+    }
+  }
+  m.walked_length += (truth.head<2>() - s.last_truth.head<2>()).norm();
+  s.last_truth = truth;
+  s.trajectory.push_back({m.frames, truth, s.grid_pose, s.gaze.pan, s.gaze.tilt,
+                          body_clearance});
+
+  m.distance_to_goal = (s.world.goal - truth.head<2>()).norm();
+  if (reached_estimate && !s.robot->walking()) {
+    m.status = "reached";
+    s.finished = true;
+  } else if (m.steps >= static_cast<std::uint64_t>(s.settings.max_steps)) {
+    m.status = "max_steps";
+    s.finished = true;
+  } else if (s.failed_plans >= s.settings.give_up_plans) {
+    m.status = "unreachable";
+    s.finished = true;
+  }
+  if (s.finished) m.reached = m.distance_to_goal <= s.world.goal_radius;
+  return !s.finished;
+}
+
+}  // namespace stereowalk::nav
