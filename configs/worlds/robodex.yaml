@@ -15,8 +15,8 @@ walls:
   - { from: [ -0.05, -0.05 ], to: [ -0.05, 1.05 ], height: 0.06, thickness: 0.04, texture: wood, seed: 4 }
   - { from: [ 2.05, -0.05 ], to: [ 2.05, 1.05 ], height: 0.06, thickness: 0.04, texture: wood, seed: 5 }
 boxes:
-  - { centre: [ 0.60, 0.70 ], size: [ 0.20, 0.30, 0.25 ], yaw: 0.2, texture: speckle, seed: 11 }
-  - { centre: [ 1.10, 0.28 ], size: [ 0.22, 0.22, 0.35 ], yaw: -0.3, texture: checker }
-  - { centre: [ 1.60, 0.74 ], size: [ 0.20, 0.20, 0.15 ], yaw: 0.5, texture: speckle, seed: 12 }
+  - { centre: [ 0.62, 0.56 ], size: [ 0.20, 0.26, 0.25 ], yaw: 0.2, texture: speckle, seed: 11 }
+  - { centre: [ 1.15, 0.24 ], size: [ 0.20, 0.20, 0.35 ], yaw: -0.3, texture: wood, seed: 14 }
+  - { centre: [ 1.58, 0.80 ], size: [ 0.18, 0.18, 0.15 ], yaw: 0.5, texture: speckle, seed: 12 }
 # A back wall behind the stage, for the camera to see something far.
   - { centre: [ 3.0, 0.5 ], size: [ 0.1, 4.0, 1.2 ], yaw: 0.0, texture: speckle, seed: 13 }

@@ -16,7 +16,8 @@ target_link_libraries(stereowalk_board
          stereowalk_firmware_host
   PRIVATE stereowalk_video stereowalk_warnings)
 # The model engine's registers read what the RTL's would (WINDOW, NUM_UNITS).
-target_compile_definitions(stereowalk_board PRIVATE STEREOWALK_ENGINE_UNITS=${STEREOWALK_ENGINE_UNITS})
+target_compile_definitions(stereowalk_board PRIVATE STEREOWALK_ENGINE_UNITS=${STEREOWALK_ENGINE_UNITS}
+  STEREOWALK_ENGINE_WIDTH=${STEREOWALK_ENGINE_WIDTH} STEREOWALK_ENGINE_HEIGHT=${STEREOWALK_ENGINE_HEIGHT})
 if(STEREOWALK_RTL)
   target_link_libraries(stereowalk_board PRIVATE stereowalk_cosim)
   target_compile_definitions(stereowalk_board PRIVATE STEREOWALK_HAS_RTL=1)

@@ -16,6 +16,7 @@
 #include "stereowalk/io/io_error.hpp"
 #include "stereowalk/mapping/map_files.hpp"
 #include "stereowalk/nav/nav_loop.hpp"
+#include "stereowalk/nav/nav_video.hpp"
 
 #ifndef STEREOWALK_SOURCE_DIR
 #define STEREOWALK_SOURCE_DIR "."
@@ -31,13 +32,16 @@ struct NavOptions {
   std::string engine = "model";
   int max_steps = 250;
   int snapshot_every = 30;
+  int video_every = 3;  // camera frames per video frame (10 frames/s: plays in real time)
   std::filesystem::path out;
   bool json = false;
 };
 
-nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w) {
+nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w,
+                            const nav::StereoHead::Stats& head, nav::Engine engine) {
   const auto per_frame = [&](double total) { return m.frames ? total / static_cast<double>(m.frames) : 0.0; };
   return {{"world", w.name},
+          {"engine", nav::engine_name(engine)},
           {"status", m.status},
           {"reached", m.reached},
           {"distance_to_goal_m", m.distance_to_goal},
@@ -52,9 +56,19 @@ nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w) {
           {"images_dropped", m.images_dropped},
           {"joints_dropped", m.joints_dropped},
           {"floor_from_prior", m.floor_from_prior},
+          {"obstacle_points", m.obstacle_points},
+          {"false_obstacle_points", m.false_obstacle_points},
+          {"cells_never_seen", m.cells_never_seen},
+          {"frames_misnumbered", m.frames_misnumbered},
+          {"board",
+           {{"frames", head.frames},
+            {"frames_mismatched_rtl_vs_model", head.frames_mismatched},
+            {"fpga_cycles", head.cycles},
+            {"link_requests", head.link.requests},
+            {"link_retries", head.link.retries}}},
           {"ms_per_frame",
            {{"render", per_frame(m.times.render)},
-            {"stereo_model", per_frame(m.times.stereo)},
+            {"stereo_board", per_frame(m.times.stereo)},
             {"video", per_frame(m.times.video)},
             {"host_perception", per_frame(m.times.perception)},
             {"host_mapping", per_frame(m.times.mapping)},
@@ -62,17 +76,34 @@ nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w) {
 }
 
 void run_nav(const NavOptions& o) {
-  if (o.engine != "model")
-    throw InputError("--engine " + o.engine +
-                     ": the loop runs on the model engine only so far (rtl: issue 7, open)");
+  const nav::Engine engine = *nav::parse_engine(o.engine);  // (CLI11 checked the name)
+  if (!nav::engine_available(engine))
+    throw InputError("--engine rtl: this build has no Verilated RTL (configure with "
+                     "STEREOWALK_RTL=ON and Verilator installed)");
   const nav::NavWorld world = nav::load_nav_world(
       o.world, o.seed, std::filesystem::path(STEREOWALK_SOURCE_DIR) / "configs" / "worlds");
   nav::NavSettings settings;
   settings.seed = o.seed;
   settings.max_steps = o.max_steps;
+  settings.engine = engine;
   nav::NavRun run(world, settings);
 
   io::OutputSet outputs(o.out.empty() ? std::filesystem::path(".") : o.out);
+  // The video grows during the run under a temporary name and takes its place with the rest.
+  std::unique_ptr<nav::NavVideo> video;
+  std::filesystem::path video_partial;
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    video_partial = o.out / ".run.partial.avi";
+    video = std::make_unique<nav::NavVideo>(video_partial, 30.0 / o.video_every);
+  }
+  struct RemovePartial {
+    const std::filesystem::path& path;
+    ~RemovePartial() {
+      std::error_code ignored;
+      if (!path.empty()) std::filesystem::remove(path, ignored);
+    }
+  } remove_partial{video_partial};
   std::vector<std::pair<std::string, mapping::GridMap>> snapshots;
   std::vector<std::vector<Eigen::Vector2d>> snapshot_plans;
   std::vector<Eigen::Vector3d> snapshot_poses;
@@ -87,14 +118,29 @@ void run_nav(const NavOptions& o) {
       snapshot_plans.push_back(run.plan());
       snapshot_poses.push_back(run.estimated_pose());
     }
-    if (progress)
-      std::fprintf(stderr, "\rnav: frame %5llu, step %4llu/%d, %.2f m to the goal   ",
-                   static_cast<unsigned long long>(m.frames),
-                   static_cast<unsigned long long>(m.steps), o.max_steps, m.distance_to_goal);
+    if (video && m.frames % static_cast<std::uint64_t>(o.video_every) == 0) {
+      const mapping::GridMap map = run.map();
+      char caption[160];
+      std::snprintf(caption, sizeof caption,
+                    "%s  frame %llu  step %llu  %.2f m to the goal  collisions %d",
+                    world.name.c_str(), static_cast<unsigned long long>(m.frames),
+                    static_cast<unsigned long long>(m.steps), m.distance_to_goal, m.collisions);
+      video->add({&run.left_image(), &run.disparity(), &map, run.plan(), run.estimated_pose(),
+                  caption});
+    }
+    if (progress) {
+      // A bar of the steps allowed, and where the walk is.
+      const int width = 30;
+      const int filled = static_cast<int>(width * std::min<double>(1.0, static_cast<double>(m.steps) / o.max_steps));
+      std::fprintf(stderr, "\rnav [%.*s%*s] step %4llu/%d, frame %5llu, %.2f m to the goal  ",
+                   filled, "##############################", width - filled, "",
+                   static_cast<unsigned long long>(m.steps), o.max_steps,
+                   static_cast<unsigned long long>(m.frames), m.distance_to_goal);
+    }
   }
   if (progress) std::fprintf(stderr, "\n");
   const nav::NavMetrics& m = run.metrics();
-  const nlohmann::json j = metrics_json(m, world);
+  const nlohmann::json j = metrics_json(m, world, run.head_stats(), engine);
 
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out / "snapshots");
@@ -121,16 +167,16 @@ void run_nav(const NavOptions& o) {
       if (!out) throw io::IoError(path, "write failed");
     });
     const mapping::GridMap final_map = run.map();
-    outputs.add("map.yaml", [&](const auto& path) {
-      // write_map_server writes the PGM beside the YAML under the YAML's own name.
-      mapping::write_map_server(path, final_map);
-    });
     mapping::GridPngOptions png;
     png.path = run.plan();
     png.robot = mapping::RobotPose2d{run.estimated_pose().head<2>(), run.estimated_pose().z()};
     outputs.add("map.png",
                 [&](const auto& path) { mapping::write_grid_png(path, final_map, png); });
+    video->close();
+    outputs.add("run.avi", [&](const auto& path) { std::filesystem::rename(video_partial, path); });
     outputs.commit();
+    // (Atomic on its own: YAML and PGM take their places together, under the YAML's name.)
+    mapping::write_map_server(o.out / "map.yaml", final_map);
   }
   if (o.json) {
     std::printf("%s\n", j.dump().c_str());
@@ -141,7 +187,7 @@ void run_nav(const NavOptions& o) {
                 static_cast<unsigned long long>(m.frames), m.distance_to_goal, m.collisions,
                 m.min_clearance, m.walked_length, m.shortest_length);
     if (!o.out.empty()) std::printf("  wrote metrics.json, trajectory.csv, map.yaml + map.pgm, "
-                                    "map.png, snapshots/ to %s\n", o.out.string().c_str());
+                                    "map.png, run.avi, snapshots/ to %s\n", o.out.string().c_str());
   }
   if (!m.reached) throw CLI::RuntimeError(1);
 }
@@ -154,7 +200,9 @@ void add_nav_command(CLI::App& app) {
       "nav", "Walk the simulated robot to the goal of a world, seeing through the stereo head");
   cmd->add_option("--world", opts->world, "robodex, random (with --seed), or a world YAML file");
   cmd->add_option("--seed", opts->seed, "Seed of the robot's noise (and of a random world)");
-  cmd->add_option("--engine", opts->engine, "The stereo engine: model")
+  cmd->add_option("--engine", opts->engine,
+                  "The stereo board's FPGA: rtl (the Verilated RTL) or model (the bit-accurate "
+                  "model; the same frames, faster)")
       ->check(CLI::IsMember({"model", "rtl"}));
   cmd->add_option("--max-steps", opts->max_steps, "Give up after this many steps")
       ->check(CLI::Range(1, 100000));

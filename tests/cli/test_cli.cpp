@@ -397,4 +397,41 @@ TEST_F(CliTest, PlanRejectsBadInput) {
   rejected("--map " + data + "arena.map --scen " + scen, "outside the map");
 }
 
+// The main job, a few steps of it: every output file, the metrics line, exit 1 (not reached).
+TEST_F(CliTest, NavWritesEveryOutput) {
+  const fs::path out = dir_ / "nav";
+  const CmdResult r =
+      run("nav --world robodex --max-steps 2 --snapshot-every 10 --out " + out.string() + " --json");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("\"status\":\"max_steps\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"collisions\":0"), std::string::npos) << r.out;
+  for (const char* f : {"metrics.json", "trajectory.csv", "map.yaml", "map.pgm", "map.png",
+                        "run.avi", "snapshots/grid_00010.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  // A Motion-JPEG AVI: RIFF ... AVI, and nothing left under a temporary name.
+  std::ifstream avi(out / "run.avi", std::ios::binary);
+  char head[12] = {};
+  avi.read(head, sizeof head);
+  EXPECT_EQ(std::string(head, 4), "RIFF");
+  EXPECT_EQ(std::string(head + 8, 4), "AVI ");
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
+  std::ifstream yaml(out / "map.yaml");
+  std::string first;
+  std::getline(yaml, first);
+  EXPECT_EQ(first, "image: map.pgm");
+  std::ifstream csv(out / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("frame,true_x,true_y,true_yaw", 0), 0u) << header;
+}
+
+TEST_F(CliTest, NavRejectsBadInput) {
+  expect_rejected("nav --world no_such_world", "no_such_world");
+  expect_rejected("nav --world " + write_file("bad.yaml", "%YAML:1.0\n---\ngoal: [1, 0]\n"),
+                  "'start'");
+  expect_rejected("nav --engine gpu", "--engine");
+  expect_rejected("nav --max-steps 0", "--max-steps");
+}
+
 }  // namespace

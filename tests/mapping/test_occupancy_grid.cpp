@@ -97,6 +97,7 @@ TEST(OccupancyGrid, RefusesBadSettingsNamingThem) {
   EXPECT_NE(message({.max_probability = 1.0}).find("max_probability"), std::string::npos);
   EXPECT_NE(message({.max_range = 0.0}).find("max_range"), std::string::npos);
   EXPECT_NE(message({.min_points = 0}).find("min_points"), std::string::npos);
+  EXPECT_NE(message({.min_obstacle_fraction = 1.5}).find("min_obstacle_fraction"), std::string::npos);
   mapping::OccupancyGrid grid;
   EXPECT_THROW(grid.update({}, kIdentity, 0), std::invalid_argument);
   EXPECT_THROW(grid.move(std::nan(""), 0, 0), std::invalid_argument);
@@ -143,7 +144,8 @@ TEST(OccupancyGrid, CountsPointsPerCellPerFrame) {
   add_points(grid, 57, 50, 1, PointClass::kObstacle, points);  // obstacle evidence too weak,
   add_points(grid, 57, 50, 2, PointClass::kFloor, points);     // floor evidence enough: a miss
   add_points(grid, 58, 50, 2, PointClass::kHole, points);      // holes count as obstacles
-  add_points(grid, 58, 50, 9, PointClass::kFloor, points);     // ... over any floor points
+  add_points(grid, 58, 50, 7, PointClass::kFloor, points);     // ... over floor points (2 of 9
+                                                                // are more than a fifth)
   add_points(grid, 59, 50, 9, PointClass::kOverhead, points);  // overhead: ignored
   add_points(grid, 60, 50, 1, PointClass::kFloor, points);     // one floor point: nothing
   add_points(grid, 61, 50, 1, PointClass::kObstacle, points);  // one of each: nothing
@@ -392,7 +394,8 @@ TEST(OccupancyGrid, RandomWalkMatchesBruteForceWorldGrid) {
     }
     for (const auto& [cell, count] : counts) {
       float delta = 0.0f;
-      if (count.first >= settings.min_points)
+      if (count.first >= settings.min_points &&
+          count.first >= settings.min_obstacle_fraction * (count.first + count.second))
         delta = hit;
       else if (count.second >= settings.min_points)
         delta = miss;
@@ -422,3 +425,30 @@ TEST(OccupancyGrid, RandomWalkMatchesBruteForceWorldGrid) {
 }
 
 }  // namespace
+
+// A stray obstacle point or two among a cell's many floor points is no hit (but a miss); a
+// third of them is.
+TEST(OccupancyGrid, AFewStrayObstaclePointsAmongFloorAreNoHit) {
+  mapping::OccupancyGrid grid;  // min_points 2, min_obstacle_fraction 0.2
+  std::vector<FloorPoint> points = cell_points(grid, 56, 50, 2, PointClass::kObstacle);
+  add_points(grid, 56, 50, 28, PointClass::kFloor, points);
+  add_points(grid, 57, 50, 4, PointClass::kObstacle, points);
+  add_points(grid, 57, 50, 8, PointClass::kFloor, points);
+  grid.update(points, kIdentity, 3);
+  EXPECT_NEAR(grid.probability(56, 50), 0.4, 1e-6);
+  EXPECT_NEAR(grid.probability(57, 50), 0.7, 1e-6);
+  mapping::OccupancyGrid any({.min_obstacle_fraction = 0.0});
+  any.update(points, kIdentity, 3);
+  EXPECT_NEAR(any.probability(56, 50), 0.7, 1e-6);
+}
+
+TEST(OccupancyGrid, EvidenceWithoutPointsIsOneUpdate) {
+  mapping::OccupancyGrid grid;
+  grid.add_evidence(10, 20, true, 4);
+  EXPECT_NEAR(grid.probability(10, 20), 0.7, 1e-6);
+  EXPECT_EQ(grid.last_update(10, 20), 4u);
+  grid.add_evidence(10, 20, false, 5);
+  EXPECT_NEAR(grid.probability(10, 20), 0.7 * 0.4 / (0.7 * 0.4 + 0.3 * 0.6), 1e-6);
+  EXPECT_THROW(grid.add_evidence(100, 20, true, 6), std::invalid_argument);
+  EXPECT_THROW(grid.add_evidence(10, 20, true, 0), std::invalid_argument);
+}

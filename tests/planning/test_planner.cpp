@@ -248,17 +248,33 @@ double clearance(const mapping::GridMap& map, const Eigen::Vector2i& c) {
   return best * map.resolution;
 }
 
+// Whether a path may use cell c when it keeps `keep` from obstacles: far enough, or within
+// `keep` of the start (goal) and no closer to an obstacle than the start (goal) is (the way out
+// of the spot the robot stands in).
+bool allowed(const mapping::GridMap& map, const Eigen::Vector2i& c, double keep,
+             const Eigen::Vector2i& start, const Eigen::Vector2i& goal) {
+  const double own = clearance(map, c);
+  if (own >= keep - 1e-9) return true;
+  for (const Eigen::Vector2i& end : {start, goal})
+    if (map.resolution * (c - end).cast<double>().norm() <= keep + 1e-9 &&
+        own >= clearance(map, end) - 1e-6)
+      return true;
+  return false;
+}
+
 // With the potential on, paths keep d0 from obstacle cells wherever the free space allows it;
-// where it does not (a narrow door), the path still comes, and says so.
-TEST(Planner, PotentialKeepsTheMarginWhereThereIsRoom) {
-  std::mt19937_64 rng(test_seed(7));
+// where it does not (a narrow door), the path still comes, and says so. With a robot radius, no
+// path comes closer than that (but a start inside it may leave).
+void check_margins(double robot_radius, int boxes, std::uint64_t seed) {
+  std::mt19937_64 rng(test_seed(seed));
   planning::PlannerSettings s;  // defaults: potential on, d0 = 0.2 m, keep_margin
+  s.robot_radius = robot_radius;
   planning::Planner planner(s);
-  int with_margin = 0;
+  int with_margin = 0, inside_margin = 0;
   for (int trial = 0; trial < 30; ++trial) {
     mapping::GridMap map(60, 60, 0.04, 0.1f);
     // Random boxes of obstacles.
-    for (int b = 0; b < 6; ++b) {
+    for (int b = 0; b < boxes; ++b) {
       const int x0 = static_cast<int>(rng() % 55), y0 = static_cast<int>(rng() % 55);
       const int bw = 1 + static_cast<int>(rng() % 8), bh = 1 + static_cast<int>(rng() % 8);
       for (int y = y0; y < std::min(60, y0 + bh); ++y)
@@ -268,25 +284,60 @@ TEST(Planner, PotentialKeepsTheMarginWhereThereIsRoom) {
         goal(57, static_cast<int>(rng() % 60));
     map.at(start.x(), start.y()) = map.at(goal.x(), goal.y()) = 0.1f;
     const auto r = planner.plan(map, start, goal);
+    // The cells of a map that keep `keep`, as obstacles for a plain search.
+    const auto strict = [&](double keep) {
+      mapping::GridMap m = map;
+      for (int y = 0; y < 60; ++y)
+        for (int x = 0; x < 60; ++x)
+          if (!allowed(map, {x, y}, keep, start, goal)) m.at(x, y) = 1.0f;
+      return m;
+    };
+    planning::Planner plain(shortest_paths());
     if (r.status == planning::PlanStatus::kFound) {
       ++with_margin;
       for (std::size_t i = 1; i + 1 < r.cells.size(); ++i)
-        ASSERT_GE(clearance(map, r.cells[i]), s.d0 - 1e-9)
-            << "trial " << trial << " cell " << r.cells[i].transpose();
+        ASSERT_TRUE(allowed(map, r.cells[i], s.d0, start, goal))
+            << "trial " << trial << " cell " << r.cells[i].transpose() << " clearance "
+            << clearance(map, r.cells[i]);
     } else if (r.status == planning::PlanStatus::kFoundInsideMargin) {
+      ++inside_margin;
+      for (std::size_t i = 1; i + 1 < r.cells.size(); ++i)
+        ASSERT_TRUE(allowed(map, r.cells[i], robot_radius, start, goal))
+            << "trial " << trial << " cell " << r.cells[i].transpose();
       // Then no path keeps the margin: the margin-free cells do not connect start and goal.
-      mapping::GridMap strict = map;
-      for (int y = 0; y < 60; ++y)
-        for (int x = 0; x < 60; ++x)
-          if (clearance(map, {x, y}) < s.d0 - 1e-9 && Eigen::Vector2i(x, y) != start &&
-              Eigen::Vector2i(x, y) != goal)
-            strict.at(x, y) = 1.0f;
-      planning::Planner plain(shortest_paths());
-      EXPECT_NE(plain.plan(strict, start, goal).status, planning::PlanStatus::kFound)
+      EXPECT_NE(plain.plan(strict(s.d0), start, goal).status, planning::PlanStatus::kFound)
           << "trial " << trial;
+    } else {
+      // No path keeps even the robot's radius.
+      EXPECT_NE(plain.plan(strict(robot_radius), start, goal).status,
+                planning::PlanStatus::kFound)
+          << "trial " << trial << " " << planning::plan_status_name(r.status);
     }
   }
-  EXPECT_GT(with_margin, 10);
+  EXPECT_GT(with_margin, 5);
+  std::cout << "robot radius " << robot_radius << ": " << with_margin << " keep the margin, "
+            << inside_margin << " inside it\n";
+}
+
+TEST(Planner, PotentialKeepsTheMarginWhereThereIsRoom) { check_margins(0.0, 6, 7); }
+TEST(Planner, NeverWithinTheRobotRadius) { check_margins(0.12, 16, 8); }
+
+// A robot standing closer to a wall than its radius walks away from it, never closer.
+TEST(Planner, StartInsideTheRadiusLeavesWithoutComingCloser) {
+  mapping::GridMap map(40, 40, 0.04, 0.1f);
+  for (int y = 0; y < 40; ++y) map.at(10, y) = 0.95f;  // a wall along x = 10
+  planning::PlannerSettings s;
+  s.robot_radius = 0.12;  // 3 cells
+  planning::Planner planner(s);
+  const Eigen::Vector2i start(12, 5), goal(30, 35);  // 2 cells from the wall
+  const auto r = planner.plan(map, start, goal);
+  ASSERT_EQ(r.status, planning::PlanStatus::kFound) << planning::plan_status_name(r.status);
+  for (const auto& c : r.cells) EXPECT_GE(c.x(), 12) << c.transpose();
+  // Its first move takes it away from the wall, not along it.
+  ASSERT_GE(r.cells.size(), 2u);
+  EXPECT_EQ(r.cells[1].x(), 13);
+  // A start on the obstacle itself cannot leave.
+  EXPECT_EQ(planner.plan(map, {10, 5}, goal).status, planning::PlanStatus::kStartBlocked);
 }
 
 // Shortcuts never cross a blocked cell or a cell of higher potential than the stretch of path

@@ -49,6 +49,8 @@ const OccupancyGridSettings& checked(const OccupancyGridSettings& s) {
           "max_probability must lie in (0.5, 1)");
   require(std::isfinite(s.max_range) && s.max_range > 0, "max_range must be positive");
   require(s.min_points >= 1, "min_points must be at least 1");
+  require(s.min_obstacle_fraction >= 0 && s.min_obstacle_fraction <= 1,
+          "min_obstacle_fraction must be in [0, 1]");
   return s;
 }
 
@@ -188,10 +190,12 @@ void OccupancyGrid::update(std::span<const perception::FloorPoint> points,
   }
 
   const std::uint32_t min_points = static_cast<std::uint32_t>(settings_.min_points);
+  const double fraction = settings_.min_obstacle_fraction;
   for (const std::uint32_t cell : touched_) {
     CellCounts& counts = counts_[cell];
     float delta = 0.0f;
-    if (counts.obstacle >= min_points)
+    if (counts.obstacle >= min_points &&
+        counts.obstacle >= fraction * (static_cast<double>(counts.obstacle) + counts.floor))
       delta = hit_log_odds_;
     else if (counts.floor >= min_points)
       delta = miss_log_odds_;
@@ -204,6 +208,18 @@ void OccupancyGrid::update(std::span<const perception::FloorPoint> points,
     updated_[s] = frame_number;
   }
   touched_.clear();
+}
+
+void OccupancyGrid::add_evidence(int ix, int iy, bool obstacle, std::uint32_t frame_number) {
+  if (frame_number == 0)
+    throw std::invalid_argument(
+        "OccupancyGrid::add_evidence: frame_number 0 is reserved for cells never seen");
+  if (!contains(ix, iy))
+    throw std::invalid_argument("OccupancyGrid::add_evidence: cell outside the grid");
+  const std::size_t s = storage_index_unchecked(ix, iy);
+  log_odds_[s] = std::clamp(log_odds_[s] + (obstacle ? hit_log_odds_ : miss_log_odds_),
+                            min_log_odds_, max_log_odds_);
+  updated_[s] = frame_number;
 }
 
 Eigen::Isometry2d OccupancyGrid::grid_from_camera_floor(const Eigen::Vector2d& foot_in_robot_frame,

@@ -7,6 +7,8 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 namespace stereowalk::planning {
 
@@ -57,6 +59,7 @@ std::optional<std::string> PlannerSettings::check() const {
     return "obstacle_threshold must be in (0, 1]";
   if (!(unknown_occupancy >= 0 && unknown_occupancy <= 1))
     return "unknown_occupancy must be in [0, 1]";
+  if (!(robot_radius >= 0 && robot_radius <= 1e3)) return "robot_radius must be within 0..1e3 m";
   return std::nullopt;
 }
 
@@ -70,6 +73,36 @@ std::vector<std::uint8_t> blocked_cells(const mapping::GridMap& map,
     blocked[i] = !(p >= 0.0f) ? settings.unknown == UnknownCells::kBlocked : p >= threshold;
   }
   return blocked;
+}
+
+std::vector<float> clearance_field(const mapping::GridMap& map,
+                                   const std::vector<std::uint8_t>& blocked, double cap) {
+  check_map(map);
+  if (blocked.size() != map.occupancy.size())
+    throw std::invalid_argument("planner: the blocked mask is not the map's size");
+  const int w = map.width, h = map.height;
+  std::vector<float> clearance(blocked.size(), static_cast<float>(cap));
+  const int r = static_cast<int>(
+      std::min<double>(std::ceil(cap / map.resolution), std::max(w, h)));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!blocked[map.index(x, y)]) continue;
+      clearance[map.index(x, y)] = 0.0f;
+      // The nearest blocked cell of a free cell is one with a free 4-neighbour: the inside of a
+      // blocked region need not stamp its surroundings.
+      const bool edge = (x > 0 && !blocked[map.index(x - 1, y)]) ||
+                        (x + 1 < w && !blocked[map.index(x + 1, y)]) ||
+                        (y > 0 && !blocked[map.index(x, y - 1)]) ||
+                        (y + 1 < h && !blocked[map.index(x, y + 1)]);
+      if (!edge) continue;
+      for (int oy = std::max(-r, -y); oy <= std::min(r, h - 1 - y); ++oy)
+        for (int ox = std::max(-r, -x); ox <= std::min(r, w - 1 - x); ++ox) {
+          const auto d = static_cast<float>(map.resolution * std::hypot(ox, oy));
+          float& c = clearance[map.index(x + ox, y + oy)];
+          c = std::min(c, d);
+        }
+    }
+  return clearance;
 }
 
 std::vector<float> potential_field(const mapping::GridMap& map, const PlannerSettings& settings) {
@@ -164,37 +197,70 @@ PlanResult Planner::plan(const mapping::GridMap& map, const std::vector<float>& 
     r.end = start;
     return r;
   }
-  PlanResult result;
-  std::vector<std::uint8_t> used = blocked;
-  if (settings_.keep_margin) {
-    // First without the cells closer than d0 to a blocked cell (start and goal stay open).
-    std::vector<std::uint8_t> margin = blocked;
-    const int r = static_cast<int>(std::min<double>(std::ceil(settings_.d0 / map.resolution),
-                                                    std::max(map.width, map.height)));
-    const double r2 = (settings_.d0 / map.resolution) * (settings_.d0 / map.resolution);
-    for (int y = 0; y < map.height; ++y)
-      for (int x = 0; x < map.width; ++x) {
-        if (!blocked[map.index(x, y)]) continue;
-        for (int oy = -r; oy <= r; ++oy)
-          for (int ox = -r; ox <= r; ++ox)
-            if (static_cast<double>(ox) * ox + static_cast<double>(oy) * oy < r2 &&
-                map.contains(x + ox, y + oy))
-              margin[map.index(x + ox, y + oy)] = 1;
-      }
-    margin[map.index(start.x(), start.y())] = 0;
+  // The cells a path may use when it keeps `keep` metres from every blocked cell: the start
+  // and the goal may stand closer, and leave (reach) their spot through cells within `keep` of
+  // it that are no closer to an obstacle than they are.
+  const double keep_most = std::max(settings_.keep_margin ? settings_.d0 : 0.0,
+                                    settings_.robot_radius);
+  const std::vector<float> clearance =
+      keep_most > 0 ? clearance_field(map, blocked, keep_most) : std::vector<float>{};
+  const auto passable = [&](double keep, bool strictly_away) {
+    std::vector<std::uint8_t> mask = blocked;
+    if (!(keep > 0)) return mask;
+    const auto k = static_cast<float>(keep);
+    for (std::size_t i = 0; i < mask.size(); ++i) mask[i] |= clearance[i] < k;
+    const auto open_around = [&](const Eigen::Vector2i& c) {
+      if (!map.contains(c.x(), c.y()) || blocked[map.index(c.x(), c.y())]) return;
+      const float own = clearance[map.index(c.x(), c.y())];
+      if (own >= k) return;
+      const int r = static_cast<int>(std::min<double>(std::ceil(keep / map.resolution),
+                                                      std::max(map.width, map.height)));
+      const double r2 = (keep / map.resolution) * (keep / map.resolution);
+      for (int oy = -r; oy <= r; ++oy)
+        for (int ox = -r; ox <= r; ++ox) {
+          const int x = c.x() + ox, y = c.y() + oy;
+          if (!map.contains(x, y) || static_cast<double>(ox) * ox + static_cast<double>(oy) * oy > r2)
+            continue;
+          const std::size_t i = map.index(x, y);
+          if (!blocked[i] && (strictly_away ? clearance[i] > own : clearance[i] >= own))
+            mask[i] = 0;
+        }
+    };
+    open_around(start);
+    open_around(goal);
+    mask[map.index(start.x(), start.y())] = 0;
     if (map.contains(goal.x(), goal.y()) && !blocked[map.index(goal.x(), goal.y())])
-      margin[map.index(goal.x(), goal.y())] = 0;
-    result = search(map, potential, margin, start, goal);
-    if (result.status == PlanStatus::kFound) {
-      used = std::move(margin);
-    } else {
-      const std::size_t expanded = result.expanded;
-      result = search(map, potential, blocked, start, goal);
-      result.expanded += expanded;
-      if (result.status == PlanStatus::kFound) result.status = PlanStatus::kFoundInsideMargin;
+      mask[map.index(goal.x(), goal.y())] = 0;
+    return mask;
+  };
+  // A search with `keep`: first leaving the start's (reaching the goal's) spot only through
+  // cells farther from obstacles than it is (the way out, not along the obstacle), then, where
+  // that finds nothing (a spot no farther cell borders), through cells as far.
+  const auto search_keeping = [&](double keep, std::size_t& expanded) {
+    std::vector<std::uint8_t> mask = passable(keep, true);
+    PlanResult r = search(map, potential, mask, start, goal);
+    expanded += r.expanded;
+    if (r.status != PlanStatus::kFound && keep > 0) {
+      mask = passable(keep, false);
+      r = search(map, potential, mask, start, goal);
+      expanded += r.expanded;
     }
-  } else {
-    result = search(map, potential, blocked, start, goal);
+    r.expanded = expanded;
+    return std::pair{std::move(r), std::move(mask)};
+  };
+  PlanResult result;
+  std::vector<std::uint8_t> used;
+  std::size_t expanded = 0;
+  bool found = false;
+  if (settings_.keep_margin && settings_.d0 > settings_.robot_radius) {
+    std::tie(result, used) = search_keeping(settings_.d0, expanded);
+    found = result.status == PlanStatus::kFound;
+  }
+  if (!found) {
+    std::tie(result, used) = search_keeping(settings_.robot_radius, expanded);
+    if (result.status == PlanStatus::kFound && settings_.keep_margin &&
+        settings_.d0 > settings_.robot_radius)
+      result.status = PlanStatus::kFoundInsideMargin;
   }
   result.waypoints = settings_.shortcuts ? shortcut(map, potential, used, result.cells)
                                          : result.cells;

@@ -2,9 +2,12 @@
 
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "stereowalk/firmware/host_port.hpp"
 #include "stereowalk/link/link_protocol.h"
+#include "stereowalk/video/bt656.hpp"
 
 namespace stereowalk::board {
 
@@ -42,14 +45,14 @@ class Board::Hal final : public firmware::HostHal {
     return static_cast<std::uint16_t>(static_cast<std::uint64_t>(seconds() * 1000.0) & 0xFFFFu);
   }
   void idle() override {
-    for (int i = 0; i < b_.options_.idle_cycles; ++i) b_.tick();
+    b_.ticks(static_cast<std::uint64_t>(b_.options_.idle_cycles));
   }
 
  private:
   double seconds() const { return static_cast<double>(b_.cycle()) / b_.options_.clock_hz; }
   void wait_bits(int bits) {
     const auto n = static_cast<std::uint64_t>(bits * b_.options_.clock_hz / b_.options_.sccb_hz);
-    for (std::uint64_t i = 0; i < n; ++i) b_.tick();
+    b_.ticks(n);
   }
   camera::CameraSensor* sensor(std::uint8_t device) {
     for (unsigned n = 0; n < LINK_CAMERA_COUNT; ++n)
@@ -78,7 +81,18 @@ Board::Board(BoardOptions options)
       mcu_tx_(cycles_per_bit(options_)),
       host_rx_(cycles_per_bit(options_)),
       hal_(std::make_unique<Hal>(*this)),
-      firmware_(std::make_unique<firmware::Firmware>(*hal_)) {}
+      firmware_(std::make_unique<firmware::Firmware>(*hal_)) {
+  // The board never moves (no copy, no move), so the FPGA may hold on to `this`.
+  if (options_.keep_video)
+    fpga_->set_video_sink([this](std::span<const std::uint8_t> bytes) {
+      // A frame's worth at once rather than growing (and faulting in) a byte vector by halves.
+      if (video_.capacity() == 0) {
+        const EngineShape s = engine_shape();
+        video_.reserve(video::frame_bytes(s.width, s.height));
+      }
+      video_.insert(video_.end(), bytes.begin(), bytes.end());
+    });
+}
 
 Board::~Board() = default;
 
@@ -99,6 +113,22 @@ void Board::tick() {
   if (const auto b = host_rx_.tick(mcu_tx_.tick())) {
     if (b->framing_error) ++line_.host_framing_errors;
     else host_in_.push_back(b->value);
+  }
+}
+
+// The model engine spends most clocks counting down a frame's pixels with the UART quiet: those
+// go at once (a frame's ~100k clocks cost microseconds, not milliseconds). The state is the
+// same as after n tick()s.
+void Board::ticks(std::uint64_t n) {
+  while (n > 0) {
+    if (!host_tx_.busy() && !mcu_tx_.busy() && mcu_rx_.idle() && host_rx_.idle()) {
+      if (const std::uint64_t k = fpga_->skip(n); k > 0) {
+        n -= k;
+        continue;
+      }
+    }
+    tick();
+    --n;
   }
 }
 
@@ -144,6 +174,24 @@ cosim::CosimReport Board::finish_frames() {
   run_until(std::numeric_limits<std::uint64_t>::max(), [&] { return fpga_->camera_done(); });
   return fpga_->finish();
 }
+
+cosim::CosimReport Board::run_frame(const cosim::FramePair& scene) {
+  if (!fpga_->camera_done())
+    throw std::logic_error("board: run_frame while frames of start_frames are still running");
+  // Checked here, not when the FPGA asks for the frame: that happens inside the firmware's
+  // main loop (C code), which an exception must not cross.
+  const EngineShape shape = engine_shape();
+  for (const auto* image : {&scene.left, &scene.right})
+    if (image->width() != shape.width || image->height() != shape.height)
+      throw std::invalid_argument("board: a " + std::to_string(image->width()) + "x" +
+                                  std::to_string(image->height()) + " image, the engine takes " +
+                                  std::to_string(shape.width) + "x" +
+                                  std::to_string(shape.height));
+  start_frames(1, [&scene](int) { return scene; });
+  return finish_frames();
+}
+
+std::vector<std::uint8_t> Board::take_video() { return std::exchange(video_, {}); }
 
 camera::CameraSensor& Board::camera(int index) {
   if (index < 0 || index > 1) throw std::out_of_range("board: camera index " + std::to_string(index));

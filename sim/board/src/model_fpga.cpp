@@ -2,8 +2,11 @@
 // for the datapath, video::encode_frame for the output port and the host's decoder behind it.
 // Frames take the RTL's time (one pixel per clock, the camera's blanking); the output of a
 // frame appears when its last pixel is in.
+#include <algorithm>
 #include <deque>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "stereowalk/board/fpga.hpp"
 #include "stereowalk/board/fpga_registers.hpp"
@@ -20,6 +23,15 @@ class ModelFpga final : public Fpga {
     ++cycle_;
     step_bus();
     step_camera();
+  }
+  std::uint64_t skip(std::uint64_t n) override {
+    // Only the camera's countdown (pixels, blanking) or nothing at all runs meanwhile.
+    if (!bus_.empty()) return 0;
+    const std::uint64_t k =
+        frames_left_ == 0 ? n : std::min<std::uint64_t>(n, static_cast<std::uint64_t>(wait_));
+    cycle_ += k;
+    if (frames_left_ > 0) wait_ -= static_cast<long>(k);
+    return k;
   }
   std::uint64_t cycle() const override { return cycle_; }
   void queue_bus_write(std::uint8_t a, std::uint8_t v) override { bus_.push_back({false, a, v}); }
@@ -39,14 +51,19 @@ class ModelFpga final : public Fpga {
     next_input_ = 0;
     report_ = cosim::CosimReport{};
     report_.frames_sent = frames;
-    wait_ = 0;
-    in_frame_ = false;
+    // The FPGA runs on from an earlier start(): the frame blanking after its last frame stays.
+    start_cycle_ = cycle_;
+    rejected_before_ = decoder_.frames_rejected();
   }
   bool camera_done() const override { return frames_left_ == 0; }
   int frames_started() const override { return started_; }
+  void set_video_sink(cosim::VideoSink sink) override { sink_ = std::move(sink); }
   cosim::CosimReport finish() override {
     while (!camera_done()) step();
     report_.frames_expected = static_cast<int>(report_.frames.size());
+    report_.cycles = cycle_ - start_cycle_;
+    report_.frames_rejected = decoder_.frames_rejected() - rejected_before_;
+    if (report_.frames_rejected > 0) report_.last_rejection = decoder_.last_rejection();
     return report_;
   }
 
@@ -79,8 +96,13 @@ class ModelFpga final : public Fpga {
       if (!bus_.empty()) return;  // a frame never starts during a register write
       current_ = source_(next_input_);
       in_frame_ = true;
+      first_pixel_cycle_ = cycle_;
       wait_ = frame_clocks(current_);
       ++started_;
+      // The header's status is STATUS in the cycle the RTL starts the frame: IN_FRAME already
+      // set, the other bits (PARAMS_PENDING, PARAMS_REJECTED) from before this frame's commit.
+      status_ = static_cast<std::uint8_t>(
+          (registers_.peek(regmap::kStatusInFrame.address) | regmap::kStatusInFrame.mask()) & 0x7F);
       enabled_ = registers_.frame_start();
       params_ = registers_.active_params();
       mode_ = registers_.active_mode();
@@ -97,7 +119,7 @@ class ModelFpga final : public Fpga {
   void emit() {
     video::VideoFrame v;
     v.header.frame_number = registers_.frame_count();
-    v.header.status = static_cast<std::uint8_t>(registers_.peek(regmap::kStatusInFrame.address) & 0x7F);
+    v.header.status = status_;
     v.header.mode = static_cast<std::uint8_t>(mode_);
     v.header.width = current_.left.width();
     v.header.height = current_.left.height();
@@ -105,19 +127,20 @@ class ModelFpga final : public Fpga {
     if (mode_ == video::kModeLuma) v.luma = current_.left;
     else if (mode_ == video::kModeDisparity)
       v.disparity = hls::compute_disparity(current_.left, current_.right, params_, v.header.window);
-    decoder_.push(video::encode_frame(v));
+    const std::vector<std::uint8_t> bytes = video::encode_frame(v);
+    if (sink_) sink_(bytes);
+    decoder_.push(bytes);
     registers_.frame_done();
-    cosim::FrameReport r;
-    r.input_index = next_input_;
-    r.params = params_;
-    r.mode = mode_;
     while (auto f = decoder_.next_frame()) {
+      cosim::FrameReport& r = report_.frames.emplace_back();
+      r.input_index = next_input_;
+      r.params = params_;
+      r.mode = mode_;
+      r.first_pixel_cycle = first_pixel_cycle_;
+      r.last_word_cycle = cycle_;
       r.frame_number = f->header.frame_number;
       r.frame = std::move(*f);
-      report_.frames.push_back(r);
     }
-    report_.frames_rejected = decoder_.frames_rejected();
-    report_.cycles = cycle_;
   }
 
   cosim::CosimOptions options_;
@@ -128,18 +151,24 @@ class ModelFpga final : public Fpga {
   std::deque<std::uint8_t> reads_;
   cosim::FrameSource source_;
   int frames_left_ = 0, started_ = 0, next_input_ = 0;
+  std::uint64_t start_cycle_ = 0, first_pixel_cycle_ = 0, rejected_before_ = 0;
+  cosim::VideoSink sink_;
   long wait_ = 0;
   bool in_frame_ = false, enabled_ = false;
   cosim::FramePair current_;
   hls::EngineParams params_;
   int mode_ = 0;
+  std::uint8_t status_ = 0;  // the frame's header status
   video::Bt656Decoder decoder_;
   cosim::CosimReport report_;
 };
 
 }  // namespace
 
-EngineShape engine_shape() { return {hls::kDefaultWindow, STEREOWALK_ENGINE_UNITS}; }
+EngineShape engine_shape() {
+  return {hls::kDefaultWindow, STEREOWALK_ENGINE_UNITS, STEREOWALK_ENGINE_WIDTH,
+          STEREOWALK_ENGINE_HEIGHT};
+}
 
 std::unique_ptr<Fpga> make_model_fpga(const cosim::CosimOptions& options) {
   return std::make_unique<ModelFpga>(options);

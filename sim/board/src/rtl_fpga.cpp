@@ -1,5 +1,6 @@
 // The Verilated RTL on the board (cosim::EngineCosim, stepped).
 #include <stdexcept>
+#include <utility>
 
 #include "stereowalk/board/fpga.hpp"
 
@@ -15,6 +16,7 @@ class RtlFpga final : public Fpga {
  public:
   explicit RtlFpga(const cosim::CosimOptions& o) : sim_(o) {}
   void step() override { sim_.step(); }
+  std::uint64_t skip(std::uint64_t) override { return 0; }  // the RTL's every clock counts
   std::uint64_t cycle() const override { return sim_.cycle(); }
   void queue_bus_write(std::uint8_t a, std::uint8_t v) override { sim_.queue_bus_write(a, v); }
   void queue_bus_read(std::uint8_t a) override { sim_.queue_bus_read(a); }
@@ -24,6 +26,7 @@ class RtlFpga final : public Fpga {
   bool camera_done() const override { return sim_.camera_done(); }
   int frames_started() const override { return sim_.frames_started(); }
   cosim::CosimReport finish() override { return sim_.finish(); }
+  void set_video_sink(cosim::VideoSink sink) override { sim_.set_video_sink(std::move(sink)); }
 
  private:
   cosim::EngineCosim sim_;

@@ -39,7 +39,7 @@ std::vector<ScheduledWrite> parameter_writes(const hls::EngineParams& p, int mod
 namespace {
 
 struct StartedFrame {
-  int input_index;
+  std::int64_t input_index;  // counted over every start(), so that a report can tell its own
   std::uint64_t first_pixel_cycle;
   hls::EngineParams params;
   int mode;
@@ -127,6 +127,7 @@ class EngineCosim::Impl {
     return v;
   }
   std::uint64_t cycle_count() const { return cycle_; }
+  void set_video_sink(VideoSink sink) { video_sink_ = std::move(sink); }
 
   std::uint8_t read_register(std::uint8_t address) {
     while (!bus_.idle()) idle_cycle();
@@ -176,6 +177,7 @@ class EngineCosim::Impl {
           static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(w >> 8),
           static_cast<std::uint8_t>(w >> 16), static_cast<std::uint8_t>(w >> 24)};
       decoder_.push(b);
+      if (video_sink_) video_sink_(b);
       while (auto f = decoder_.next_frame()) decoded_.push_back({std::move(*f), cycle_, epoch_});
     }
     bus_.sample(*top_);
@@ -219,6 +221,10 @@ class EngineCosim::Impl {
     bool holding = false;  // pixel i is on the inputs, waiting for cam_ready_o
   };
   Feed feed_;
+  std::int64_t inputs_before_ = 0;       // input frames of the earlier start()s
+  std::uint64_t rejected_before_ = 0;    // the decoder's rejections before this start()
+  int start_epoch_ = 0;                  // the epoch at this start()
+  std::size_t started_before_ = 0;       // and how many frames it had started then
   FrameSource source_;
   std::vector<FramePair> frames_;  // as the source supplied them
   std::size_t next_read_ = 0;
@@ -232,6 +238,7 @@ class EngineCosim::Impl {
   std::unique_ptr<Vstereo_engine> top_;
   std::unique_ptr<VerilatedFstC> trace_;
   video::Bt656Decoder decoder_;
+  VideoSink video_sink_;
   // What the registers must hold, from the writes as they go on the bus (frame starts wait
   // for the bus, so none falls inside a write): the parameters each frame must use.
   board::FpgaRegisters registers_{STEREOWALK_ENGINE_WINDOW, STEREOWALK_ENGINE_UNITS};
@@ -242,9 +249,10 @@ class EngineCosim::Impl {
   std::uint64_t reset_until_ = 0;
   int epoch_ = 0;
   std::uint64_t epoch_start_ = 0;
-  std::vector<std::vector<StartedFrame>> started_{1};  // per epoch, by frame number
+  // Per epoch, by frame number (mod 2^16: FRAME_COUNT's width), over every start().
+  std::vector<std::vector<StartedFrame>> started_{1};
   std::vector<DecodedFrame> decoded_;
-  std::vector<std::tuple<int, hls::EngineParams, hls::DisparityFrame>> model_cache_;
+  std::vector<std::tuple<std::int64_t, hls::EngineParams, hls::DisparityFrame>> model_cache_;
 };
 
 // One cycle of the camera: the writes due at its pixel, blanking before a line (and between
@@ -261,7 +269,8 @@ void EngineCosim::Impl::feed_step() {
     if (!f.prepared) {
       start_due_writes(f.k, f.i);
       if (f.i % g.width == 0)
-        f.blank_left = f.i == 0 ? (f.k == 0 ? 0 : options_.frame_blanking) : options_.line_blanking;
+        f.blank_left = f.i == 0 ? (f.k == 0 && inputs_before_ == 0 ? 0 : options_.frame_blanking)
+                                : options_.line_blanking;
       f.prepared = true;
     }
     if (f.blank_left > 0) {
@@ -294,7 +303,8 @@ void EngineCosim::Impl::feed_step() {
   const std::uint64_t c = cycle_;
   cycle();
   if (f.i == 0 && counts && registers_.frame_start())
-    started_[epoch_].push_back({f.k, c, registers_.active_params(), registers_.active_mode()});
+    started_[epoch_].push_back(
+        {inputs_before_ + f.k, c, registers_.active_params(), registers_.active_mode()});
   if (!ready) return;
   f.holding = false;
   f.prepared = false;
@@ -316,20 +326,27 @@ FrameReport EngineCosim::Impl::report_frame(const DecodedFrame& d,
   r.mode = d.frame.header.mode;
   r.last_word_cycle = d.cycle;
   const auto& epoch = started_[d.epoch];
-  if (r.frame_number >= epoch.size()) {
-    // A frame the engine says it started but the camera never sent: everything is wrong.
+  // The latest started frame with this number (the counter wraps at 2^16).
+  constexpr std::size_t kWrap = std::size_t{1} << 16;
+  std::size_t at = r.frame_number;
+  if (at < epoch.size()) at += (epoch.size() - 1 - at) / kWrap * kWrap;
+  const std::int64_t local =
+      at < epoch.size() ? epoch[at].input_index - inputs_before_ : std::int64_t{-1};
+  if (local < 0 || local >= static_cast<std::int64_t>(frames.size())) {
+    // A frame the engine says it started but the camera never sent (in this start()):
+    // everything is wrong.
     r.header_ok = false;
     r.mismatches = static_cast<std::int64_t>(g.width) * g.height;
     return r;
   }
-  const StartedFrame& s = epoch[r.frame_number];
-  r.input_index = s.input_index;
+  const StartedFrame& s = epoch[at];
+  r.input_index = static_cast<int>(local);
   r.params = s.params;
   r.first_pixel_cycle = s.first_pixel_cycle;
   const video::FrameHeader& h = d.frame.header;
   r.header_ok = h.params == s.params && h.mode == s.mode && h.width == g.width &&
                 h.height == g.height && h.window == g.window;
-  const FramePair& in = frames[static_cast<std::size_t>(s.input_index)];
+  const FramePair& in = frames[static_cast<std::size_t>(local)];
   if (s.mode == video::kModeDisparity) {
     auto it = std::find_if(model_cache_.begin(), model_cache_.end(), [&](const auto& c) {
       return std::get<0>(c) == s.input_index && std::get<1>(c) == s.params;
@@ -371,8 +388,11 @@ void EngineCosim::Impl::start(int frames, FrameSource source,
   });
   next_write_ = 0;
   decoded_.clear();
-  started_.assign(1, {});
-  epoch_ = 0;
+  // The engine runs on from the last start(): its frame numbers (and epochs) continue.
+  inputs_before_ += feed_.frames;
+  rejected_before_ = decoder_.frames_rejected();
+  start_epoch_ = epoch_;
+  started_before_ = started_[epoch_].size();
   model_cache_.clear();
   frames_.clear();
   source_ = std::move(source);
@@ -395,7 +415,8 @@ CosimReport EngineCosim::Impl::finish() {
   // Frames that must come out: all started in the current epoch, and those of earlier epochs
   // that did (a reset cuts the rest).
   auto expected = [&] {
-    int n = static_cast<int>(started_[epoch_].size());
+    const std::size_t ours = epoch_ == start_epoch_ ? started_before_ : 0;
+    int n = static_cast<int>(started_[epoch_].size() - ours);
     for (const auto& d : decoded_)
       if (d.epoch != epoch_) ++n;
     return n;
@@ -412,8 +433,8 @@ CosimReport EngineCosim::Impl::finish() {
   report.cycles = cycle_ - cycle0_;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
   for (const auto& d : decoded_) report.frames.push_back(report_frame(d, frames_));
-  report.frames_rejected = decoder_.frames_rejected();
-  report.last_rejection = decoder_.last_rejection();
+  report.frames_rejected = decoder_.frames_rejected() - rejected_before_;
+  if (report.frames_rejected > 0) report.last_rejection = decoder_.last_rejection();
   return report;
 }
 
@@ -461,5 +482,6 @@ void EngineCosim::queue_bus_read(std::uint8_t address) { impl_->queue_bus_read(a
 bool EngineCosim::bus_idle() const { return impl_->bus_idle(); }
 std::uint8_t EngineCosim::take_read() { return impl_->take_read(); }
 std::uint64_t EngineCosim::cycle() const { return impl_->cycle_count(); }
+void EngineCosim::set_video_sink(VideoSink sink) { impl_->set_video_sink(std::move(sink)); }
 
 }  // namespace stereowalk::cosim

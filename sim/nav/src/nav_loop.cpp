@@ -20,6 +20,7 @@
 #include "stereowalk/planning/head_motion.hpp"
 #include "stereowalk/robot/robot.hpp"
 #include "stereowalk/scene/renderer.hpp"
+#include "stereowalk/nav/stereo_head.hpp"
 #include "stereowalk/video/bt656.hpp"
 
 namespace stereowalk::nav {
@@ -80,6 +81,7 @@ struct NavRun::State {
   kinematics::HumanoidModel model;
   robot::RobotSettings robot_settings;
   std::unique_ptr<robot::Robot> robot;
+  std::unique_ptr<StereoHead> head;
   geometry::StereoCamera camera;
   scene::SensorModel sensor;
   video::Bt656Decoder decoder;
@@ -87,6 +89,7 @@ struct NavRun::State {
   std::unique_ptr<kinematics::Odometry> odometry;
   std::map<std::uint16_t, std::pair<Eigen::Isometry3d, kinematics::Foot>> support_history;
   std::map<std::uint16_t, video::VideoFrame> rendered;  // decoded, waiting for delivery
+  std::map<std::uint16_t, Eigen::Isometry3d> true_camera;  // world_from_camera per frame (truth)
   perception::FloorExtractor floor;
   perception::EdgeFilter edges;
   mapping::OccupancyGrid grid;
@@ -94,8 +97,9 @@ struct NavRun::State {
   Eigen::Vector3d grid_pose = Eigen::Vector3d::Zero();  // where the grid is centred (estimate)
   std::vector<Eigen::Vector2d> plan;                    // world, estimated
   planning::Gaze gaze;
-  int frames_since_plan = 1 << 20;
   int failed_plans = 0;
+  int looking_frames = 0;  // at ground the path crosses that was never seen
+  double camera_height = 0.45;
   NavMetrics metrics;
   std::vector<TrajectoryPoint> trajectory;
   Eigen::Vector3d last_truth = Eigen::Vector3d::Zero();
@@ -113,7 +117,107 @@ struct NavRun::State {
         edges(camera),
         grid(settings.grid),
         planner(settings.planner) {}
+
+  // Between steps: plan, look, and the next step.
+  void decide(std::uint32_t frame);
 };
+
+void NavRun::State::decide(std::uint32_t frame) {
+  mapping::GridMap map = grid.snapshot();
+  // The robot stands on its own cells: free, whatever the camera (which cannot see under the
+  // robot) last made of them.
+  const Eigen::Vector2i start = map.cell_of(Eigen::Vector2d::Zero());
+  const auto for_disc = [&](const Eigen::Vector2i& c, double radius, auto&& f) {
+    const int r = static_cast<int>(std::ceil(radius / map.resolution));
+    for (int oy = -r; oy <= r; ++oy)
+      for (int ox = -r; ox <= r; ++ox)
+        if (map.contains(c.x() + ox, c.y() + oy) &&
+            map.resolution * std::hypot(ox, oy) <= radius)
+          f(c.x() + ox, c.y() + oy);
+  };
+  for_disc(start, settings.body_radius, [&](int x, int y) { map.at(x, y) = 0.0f; });
+  const Eigen::Vector2i goal_cell = map.cell_of(world.goal - grid_pose.head<2>());
+  const planning::PlanResult r = planner.plan(map, start, goal_cell);
+  plan.clear();
+  for (const auto& c : r.waypoints) plan.push_back(map.centre_of(c.x(), c.y()) + grid_pose.head<2>());
+  // A goal the map shows blocked or walled off (far cells are noisy, and unknown until seen):
+  // the best partial path, toward the cell nearest the goal, still leads on while it gets the
+  // robot nearer; only a plan that gets nowhere counts as failed.
+  const bool found = r.status == planning::PlanStatus::kFound ||
+                     r.status == planning::PlanStatus::kFoundInsideMargin;
+  const bool progress =
+      found || (!r.cells.empty() && (r.cells.back() - goal_cell).cast<double>().norm() + 1.5 <
+                                        (start - goal_cell).cast<double>().norm());
+  failed_plans = progress ? 0 : failed_plans + 1;
+
+  // Ground the path is about to cross that was never seen: the robot looks before it steps.
+  // A cell it looked at for a while and still never saw floor in (a plain, texture-less
+  // surface gives the stereo engine nothing to match) is no floor to walk on. Cells nearer than
+  // min_look were checked on the way (they passed through the band ahead); cells behind, out
+  // of the neck's reach, wait until the robot has turned toward them.
+  std::vector<Eigen::Vector2i> unseen;
+  {
+    std::vector<std::uint8_t> listed(map.occupancy.size(), 0);
+    for (const Eigen::Vector2i& c : r.cells) {
+      const double along = map.resolution * (c - start).cast<double>().norm();
+      if (along > settings.look_before_step) break;
+      for_disc(c, settings.body_radius, [&](int x, int y) {
+        const Eigen::Vector2d rel = map.resolution * Eigen::Vector2d(x - start.x(), y - start.y());
+        if (rel.norm() < settings.min_look || rel.norm() > settings.look_before_step ||
+            std::abs(wrap(std::atan2(rel.y(), rel.x()) - grid_pose.z())) > settings.look_bearing ||
+            !map.unknown(x, y) || listed[map.index(x, y)])
+          return;
+        listed[map.index(x, y)] = 1;
+        unseen.emplace_back(x, y);
+      });
+    }
+  }
+  if (!unseen.empty()) {
+    if (++looking_frames >= settings.look_frames) {
+      for (const Eigen::Vector2i& c : unseen) {
+        grid.add_evidence(c.x(), c.y(), true, frame);
+        grid.add_evidence(c.x(), c.y(), true, frame);
+      }
+      metrics.cells_never_seen += unseen.size();
+      looking_frames = 0;
+    }
+    // Look at the nearest of them.
+    const auto nearest = *std::min_element(unseen.begin(), unseen.end(),
+                                           [&](const Eigen::Vector2i& a, const Eigen::Vector2i& b) {
+                                             return (a - start).squaredNorm() < (b - start).squaredNorm();
+                                           });
+    const Eigen::Vector2d d = map.centre_of(nearest.x(), nearest.y());
+    gaze.pan = wrap(std::atan2(d.y(), d.x()) - grid_pose.z());
+    gaze.tilt = std::atan2(camera_height, std::max(d.norm(), 0.05));
+    gaze.target = nearest;
+    robot->set_head(gaze.pan, gaze.tilt);
+    return;
+  }
+  looking_frames = 0;
+  gaze = planning::choose_gaze(map, grid.last_updates(), frame, Eigen::Vector2d::Zero(),
+                               grid_pose.z(), r.cells);
+  robot->set_head(gaze.pan, gaze.tilt);
+
+  // The next step: toward the first waypoint at least 10 cm away (or the goal).
+  if (!progress || plan.size() < 2) return;  // no way: stand and look (the map may change)
+  Eigen::Vector2d target = plan.back();
+  for (const Eigen::Vector2d& w : plan)
+    if ((w - grid_pose.head<2>()).norm() >= 0.10) {
+      target = w;
+      break;
+    }
+  const Eigen::Vector2d d = target - grid_pose.head<2>();
+  const double heading_error = wrap(std::atan2(d.y(), d.x()) - grid_pose.z());
+  const double c = std::cos(grid_pose.z()), sn = std::sin(grid_pose.z());
+  const Eigen::Vector2d local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
+  robot::StepCommand step;
+  step.turn = heading_error;
+  if (std::abs(heading_error) < 0.35 && d.norm() > 0.02) {
+    step.forward = std::clamp(local.x(), 0.0, d.norm());
+    step.sideways = local.y();
+  }
+  if (d.norm() > 0.02 || std::abs(heading_error) > 0.05) robot->queue_step(step);
+}
 
 NavRun::NavRun(NavWorld world, NavSettings settings)
     : s_(std::make_unique<State>(std::move(world), settings)) {
@@ -129,7 +233,13 @@ NavRun::NavRun(NavWorld world, NavSettings settings)
   s.robot_settings.start_y = s.world.start.y();
   s.robot_settings.start_yaw = s.world.start_yaw;
   s.robot_settings.record_delivery_log = false;
+  // The robot's first frame (after one advance) is number 0, as the board's first frame is.
+  s.robot_settings.first_frame_number = 0xffff;
   s.robot = std::make_unique<robot::Robot>(s.model, s.robot_settings);
+  StereoHeadSettings head;
+  head.engine = s.settings.engine;
+  head.seed = s.settings.seed;
+  s.head = std::make_unique<StereoHead>(head);  // boots the firmware, configures over the link
   s.odometry = std::make_unique<kinematics::Odometry>(
       s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
   s.grid_pose = stance(s.model, s.odometry->world_from_support_foot(),
@@ -149,6 +259,7 @@ const std::vector<Eigen::Vector2d>& NavRun::plan() const { return s_->plan; }
 Eigen::Vector3d NavRun::estimated_pose() const { return s_->grid_pose; }
 const Plane<std::uint8_t>& NavRun::left_image() const { return s_->left; }
 const Plane<float>& NavRun::disparity() const { return s_->disparity; }
+StereoHead::Stats NavRun::head_stats() const { return s_->head->stats(); }
 
 mapping::GridMap NavRun::map() const {
   mapping::GridMap m = s_->grid.snapshot();
@@ -169,19 +280,26 @@ bool NavRun::advance() {
   const scene::RenderedPair pair =
       scene::render(s.world.world, s.robot->camera_rig(), s.sensor, s.settings.seed ^ m.frames);
   m.times.render += ms_since(t);
+  s.true_camera[frame_number] = s.robot->world_from_camera();
   t = Clock::now();
-  const hls::DisparityFrame disparity =
-      hls::compute_disparity(pair.left, pair.right, hls::EngineParams::defaults());
+  // The stereo board: the sensors film the pair, the FPGA (model or RTL) matches it, and its
+  // video port's bytes travel to the host, which decodes them itself.
+  const HeadFrame out = s.head->process({pair.left, pair.right});
   m.times.stereo += ms_since(t);
   t = Clock::now();
-  video::FrameHeader header;
-  header.frame_number = frame_number;
-  s.decoder.push(video::encode_frame(header, disparity));
-  while (auto decoded = s.decoder.next_frame())
+  s.decoder.push(out.video);
+  while (auto decoded = s.decoder.next_frame()) {
+    // The board's frame counter and the robot's run in step (both count camera frames from
+    // 0): a frame whose number disagrees would pair the wrong joints, so it is refused.
+    if (decoded->header.frame_number != frame_number) {
+      ++m.frames_misnumbered;
+      continue;
+    }
+    s.disparity = hls::disparity_to_float(decoded->disparity);
     s.rendered.emplace(decoded->header.frame_number, std::move(*decoded));
+  }
   m.times.video += ms_since(t);
   s.left = pair.left;
-  s.disparity = hls::disparity_to_float(disparity);
 
   // ---- The host: joint samples, images, pairs ----
   t = Clock::now();
@@ -203,6 +321,9 @@ bool NavRun::advance() {
   while (!s.rendered.empty() &&
          kinematics::frame_difference(frame_number, s.rendered.begin()->first) > 30)
     s.rendered.erase(s.rendered.begin());
+  while (!s.true_camera.empty() &&
+         kinematics::frame_difference(frame_number, s.true_camera.begin()->first) > 60)
+    s.true_camera.erase(s.true_camera.begin());
   while (!s.support_history.empty() &&
          kinematics::frame_difference(frame_number, s.support_history.begin()->first) > 60)
     s.support_history.erase(s.support_history.begin());
@@ -227,6 +348,19 @@ bool NavRun::advance() {
     if (e.source == perception::FloorSource::kNone) continue;
     m.floor_from_prior += e.source != perception::FloorSource::kExtracted;
     s.floor.classify(s.kept, e.floor, s.classified);
+    if (const auto truth = s.true_camera.find(p.frame_number); truth != s.true_camera.end()) {
+      const double range2 = s.settings.grid.max_range * s.settings.grid.max_range;
+      for (std::size_t i = 0; i < s.kept.size(); ++i) {
+        const perception::FloorPoint& f = s.classified[i];
+        if (f.point_class != perception::PointClass::kObstacle &&
+            f.point_class != perception::PointClass::kHole)
+          continue;
+        if (f.position.head<2>().squaredNorm() > range2) continue;
+        ++m.obstacle_points;
+        const Eigen::Vector3d w = truth->second * s.kept[i].position.cast<double>();
+        m.false_obstacle_points += clearance(s.world.world, w.head<2>()) > 0.05;
+      }
+    }
     const auto tm = Clock::now();
     // The floor frame in the grid: at the camera's foot point, along its view direction.
     const Eigen::Vector3d forward = world_from_camera.linear().col(2);
@@ -248,52 +382,7 @@ bool NavRun::advance() {
   t = Clock::now();
   const double to_goal_estimated = (s.world.goal - s.grid_pose.head<2>()).norm();
   const bool reached_estimate = to_goal_estimated <= s.world.goal_radius;
-  if (!s.robot->walking() && !reached_estimate) {
-    if (++s.frames_since_plan >= 1 || s.plan.empty()) {
-      mapping::GridMap map = s.grid.snapshot();
-      // The robot stands on its own cells: free, whatever the camera (which cannot see under
-      // the robot) last made of them.
-      const int body = static_cast<int>(std::ceil(s.settings.body_radius / map.resolution));
-      const Eigen::Vector2i start = map.cell_of(Eigen::Vector2d::Zero());
-      for (int oy = -body; oy <= body; ++oy)
-        for (int ox = -body; ox <= body; ++ox)
-          if (map.contains(start.x() + ox, start.y() + oy) &&
-              map.resolution * std::hypot(ox, oy) <= s.settings.body_radius)
-            map.at(start.x() + ox, start.y() + oy) = 0.0f;
-      const Eigen::Vector2i goal = map.cell_of(s.world.goal - s.grid_pose.head<2>());
-      const planning::PlanResult r = s.planner.plan(map, start, goal);
-      s.frames_since_plan = 0;
-      s.plan.clear();
-      for (const auto& c : r.waypoints) s.plan.push_back(map.centre_of(c.x(), c.y()) +
-                                                         s.grid_pose.head<2>());
-      const bool found = r.status == planning::PlanStatus::kFound ||
-                         r.status == planning::PlanStatus::kFoundInsideMargin;
-      s.failed_plans = found ? 0 : s.failed_plans + 1;
-      s.gaze = planning::choose_gaze(map, s.grid.last_updates(),
-                                     static_cast<std::uint32_t>(m.frames), Eigen::Vector2d::Zero(),
-                                     s.grid_pose.z(), r.cells);
-      s.robot->set_head(s.gaze.pan, s.gaze.tilt);
-    }
-    // The next step: toward the first waypoint at least 10 cm away (or the goal).
-    Eigen::Vector2d target = s.world.goal;
-    for (const Eigen::Vector2d& w : s.plan)
-      if ((w - s.grid_pose.head<2>()).norm() >= 0.10) {
-        target = w;
-        break;
-      }
-    if (s.plan.size() < 2 && s.failed_plans > 0) target = s.grid_pose.head<2>();  // no way
-    const Eigen::Vector2d d = target - s.grid_pose.head<2>();
-    const double heading_error = wrap(std::atan2(d.y(), d.x()) - s.grid_pose.z());
-    const double c = std::cos(s.grid_pose.z()), sn = std::sin(s.grid_pose.z());
-    const Eigen::Vector2d local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
-    robot::StepCommand step;
-    step.turn = heading_error;
-    if (std::abs(heading_error) < 0.35 && d.norm() > 0.02) {
-      step.forward = std::clamp(local.x(), 0.0, d.norm());
-      step.sideways = local.y();
-    }
-    if (d.norm() > 0.02 || std::abs(heading_error) > 0.05) s.robot->queue_step(step);
-  }
+  if (!s.robot->walking() && !reached_estimate) s.decide(static_cast<std::uint32_t>(m.frames));
   m.times.planning += ms_since(t);
 
   // ---- The truth: collisions, clearance, the walked path ----

@@ -70,11 +70,15 @@ NavWorld read_nav_world(const std::filesystem::path& path) {
   int i = 0;
   for (const cv::FileNode& n : fs["walls"]) {
     const std::string where = "walls[" + std::to_string(i++) + "]";
-    w.world.boxes.push_back(scene::make_wall(point(n["from"], path, where + ".from"),
-                                             point(n["to"], path, where + ".to"),
-                                             number(n["height"], path, where + ".height"),
-                                             number(n["thickness"], path, where + ".thickness"),
-                                             texture(n, path, where)));
+    // (One at a time, so that the first bad key is the one named.)
+    const Eigen::Vector2d from = point(n["from"], path, where + ".from");
+    const Eigen::Vector2d to = point(n["to"], path, where + ".to");
+    const double height = number(n["height"], path, where + ".height");
+    const double thickness = number(n["thickness"], path, where + ".thickness");
+    if (!(height > 0) || !(thickness > 0) || (to - from).norm() <= 0)
+      throw io::IoError(path, where + ": height, thickness and length must be positive");
+    w.world.boxes.push_back(
+        scene::make_wall(from, to, height, thickness, texture(n, path, where)));
   }
   i = 0;
   for (const cv::FileNode& n : fs["boxes"]) {
@@ -86,9 +90,8 @@ NavWorld read_nav_world(const std::filesystem::path& path) {
     const Eigen::Vector3d s(static_cast<double>(size[0]), static_cast<double>(size[1]),
                             static_cast<double>(size[2]));
     if (!(s.minCoeff() > 0)) throw io::IoError(path, where + ".size must be positive");
-    w.world.boxes.push_back(
-        {{c.x(), c.y(), 0.5 * s.z()}, s, number(n["yaw"], path, where + ".yaw", 0.0),
-         texture(n, path, where)});
+    const double yaw = number(n["yaw"], path, where + ".yaw", 0.0);
+    w.world.boxes.push_back({{c.x(), c.y(), 0.5 * s.z()}, s, yaw, texture(n, path, where)});
   }
   return w;
 }
@@ -108,11 +111,12 @@ NavWorld random_nav_world(std::uint64_t seed) {
   for (int b = 0, k = 10; b < boxes; ++b, k += 10) {
     const Eigen::Vector3d size(0.1 + 0.3 * u(k), 0.1 + 0.3 * u(k + 1), 0.05 + 0.5 * u(k + 2));
     Eigen::Vector2d c(0.5 + (length - 0.8) * u(k + 3), -0.8 + 1.6 * u(k + 4));
-    // Keep the start and the goal free.
-    if ((c - w.start).norm() < 0.45 || (c - w.goal).norm() < 0.45) continue;
-    w.world.boxes.push_back({{c.x(), c.y(), 0.5 * size.z()}, size,
-                             std::numbers::pi * u(k + 5),
-                             scene::Speckle{seed * 31 + static_cast<std::uint64_t>(b)}});
+    scene::World one;
+    one.boxes.push_back({{c.x(), c.y(), 0.5 * size.z()}, size, std::numbers::pi * u(k + 5),
+                         scene::Speckle{seed * 31 + static_cast<std::uint64_t>(b)}});
+    // Keep the start and the goal free, with room to turn.
+    if (clearance(one, w.start) < 0.3 || clearance(one, w.goal) < 0.3) continue;
+    w.world.boxes.push_back(one.boxes.front());
   }
   w.world.boxes.push_back(scene::make_wall({length + 1.0, -3.0}, {length + 1.0, 3.0}, 1.2, 0.1,
                                            scene::Speckle{seed + 1000}));

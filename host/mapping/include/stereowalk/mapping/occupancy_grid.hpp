@@ -45,6 +45,11 @@ struct OccupancyGridSettings {
   // Points of a class a cell needs in one frame for that frame to count, so that one stray
   // point does not mark a cell.
   int min_points = 2;
+  // And the share of a cell's points in one frame that must be obstacle or hole for a hit: a
+  // cell of 30 floor points at 1 m holds a stray misclassified point or two in every few frames
+  // (about 1% of floor points are), which would otherwise mark it; a cell on an obstacle's edge
+  // holds a third or more.
+  double min_obstacle_fraction = 0.2;
 };
 
 // Eqs. (1) and (2): the whole cells the robot crosses and its new position inside its cell.
@@ -79,13 +84,18 @@ class OccupancyGrid {
   // One frame's classified points, in the floor frame of the camera that saw them (as
   // perception::FloorExtractor::classify gives them). grid_from_floor takes that frame to the
   // robot-centred, world-aligned frame (see grid_from_camera_floor). Per cell: at least
-  // min_points obstacle or hole points make one hit update, else at least min_points floor
+  // min_points obstacle or hole points, at least min_obstacle_fraction of the cell's points, make
+  // one hit update, else at least min_points floor
   // points one miss update; either sets the cell's time to frame_number. Overhead points,
   // points beyond max_range from the camera's foot point (the floor frame's origin) and points
   // outside the grid are left out. Allocates nothing. Throws std::invalid_argument for
   // frame_number 0 (reserved: never seen) or a non-finite grid_from_floor.
   void update(std::span<const perception::FloorPoint> points,
               const Eigen::Isometry2d& grid_from_floor, std::uint32_t frame_number);
+  // One hit (obstacle) or miss update of one cell from evidence other than points: the loop's
+  // "looked at it and never saw floor there" (a texture-poor surface). Grid coordinates must lie
+  // in 0 .. n-1 (std::invalid_argument otherwise, and for frame_number 0).
+  void add_evidence(int ix, int iy, bool obstacle, std::uint32_t frame_number);
   // grid_from_floor of a camera whose foot point lies at `foot_in_robot_frame` (metres, robot
   // frame: x forward, y left) and whose view direction is turned by `camera_yaw` from the
   // robot's heading (the head's pan): the rotation is orientation() + camera_yaw.

@@ -11,7 +11,10 @@
 // With the potential off, alpha = 1 and keep_margin off the search is optimal (the heuristic is
 // admissible and consistent). Beyond the paper: cells closer than d0 to a blocked cell are kept out of the
 // path when a path exists without them (keep_margin), so the margin is a guarantee, not just a
-// cost.
+// cost; cells closer than robot_radius are never on a path (the robot's footprint: the search
+// plans for its centre). A start (or goal) already inside such a zone may leave it (reach it)
+// through cells no closer to an obstacle than itself: the way out of a corner the robot stands
+// in, not a way through the zone.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +45,7 @@ struct PlannerSettings {
   UnknownCells unknown = UnknownCells::kCost;
   double unknown_occupancy = 0.5;  // the occupancy an unknown cell counts as (kCost)
   bool keep_margin = true;         // keep d0 from blocked cells wherever the free space allows
+  double robot_radius = 0.0;       // metres: cells closer to a blocked cell are never passed
   bool shortcuts = true;           // smooth the path (see PlanResult::waypoints)
 
   // A problem with the values, or nullopt.
@@ -51,7 +55,8 @@ struct PlannerSettings {
 enum class PlanStatus : std::uint8_t {
   kFound,              // a path to the goal keeping the margin (or keep_margin off)
   kFoundInsideMargin,  // a path, but only through cells closer than d0 to an obstacle
-  kStartBlocked,       // the start is outside the map or on a blocked cell
+  kStartBlocked,       // the start is outside the map or on a blocked cell (not merely within
+                       // robot_radius of one: that start may leave)
   kGoalBlocked,        // the goal cell is blocked: the best partial path is given
   kUnreachable,        // no path: the best partial path (ending nearest the goal) is given
 };
@@ -78,6 +83,12 @@ std::vector<float> potential_field(const mapping::GridMap& map, const PlannerSet
 // UnknownCells::kBlocked).
 std::vector<std::uint8_t> blocked_cells(const mapping::GridMap& map,
                                         const PlannerSettings& settings);
+
+// Per cell, metres from its centre to the nearest blocked cell's centre (0 on a blocked cell),
+// exact up to `cap`; cells farther than cap hold cap. Cost: the blocked cells next to a free one,
+// times (2 cap / resolution + 1)^2.
+std::vector<float> clearance_field(const mapping::GridMap& map,
+                                   const std::vector<std::uint8_t>& blocked, double cap);
 
 // Holds the search's arrays between plans (one per thread): a plan allocates nothing once the
 // map size is known.

@@ -11,6 +11,9 @@
 //   board.start_frames(4, [&](int k) { return scene_pair(k); });
 //   link.commit({{STEREO_REG_DISP_MAX, 40}});      // while frames run
 //   cosim::CosimReport r = board.finish_frames();  // RTL: every frame checked against the model
+//
+// Or one frame at a time, when the next scene depends on this frame's output (a closed loop):
+//   cosim::CosimReport r = board.run_frame(scene_pair_now);  // again and again
 #pragma once
 
 #include <array>
@@ -45,6 +48,9 @@ struct BoardOptions {
   cosim::CosimOptions engine;      // camera blanking and stalls, seeds, waveform
   camera::SensorOptions left_camera;
   camera::SensorOptions right_camera;
+  // Keep the bytes that leave the FPGA's video port, for take_video() (a host that decodes the
+  // stream itself). Off, they only go into the frame reports, decoded (no memory per frame).
+  bool keep_video = false;
 };
 
 // What the host's UART saw that was not a byte.
@@ -75,6 +81,17 @@ class Board final : public link::ByteStream {
                                          // frames are the model's: nothing to check)
   const std::vector<cosim::FramePair>& captured() const { return captured_; }
 
+  // One frame, for a closed loop: start_frames(1, ...) and finish_frames(), as often as wanted.
+  // The cameras film `scene`, the FPGA computes it, and the board runs until the frame's last
+  // video word is out (with the RTL: and checked against the model). The FPGA keeps its
+  // registers and frame counter from frame to frame; captured() holds this frame. Throws
+  // std::invalid_argument for a pair that is not the engine's size (engine_shape()),
+  // std::logic_error while start_frames() frames are still running.
+  cosim::CosimReport run_frame(const cosim::FramePair& scene);
+  // The video port's bytes since the last call, in order (BoardOptions::keep_video; else
+  // always empty).
+  std::vector<std::uint8_t> take_video();
+
   camera::CameraSensor& camera(int index);
   std::uint64_t cycle() const;
   fw_counters_t firmware_counters() const;
@@ -83,6 +100,7 @@ class Board final : public link::ByteStream {
  private:
   class Hal;
   void tick();
+  void ticks(std::uint64_t n);  // n of them, skipping those in which nothing happens
   template <class Done>
   void run_until(std::uint64_t cycle_limit, Done done);
   std::uint64_t cycles(std::chrono::microseconds t) const;
@@ -97,6 +115,7 @@ class Board final : public link::ByteStream {
   std::deque<std::uint8_t> host_in_;
   LineCounters line_;
   std::vector<cosim::FramePair> captured_;
+  std::vector<std::uint8_t> video_;
   std::unique_ptr<Hal> hal_;
   std::unique_ptr<firmware::Firmware> firmware_;
 };

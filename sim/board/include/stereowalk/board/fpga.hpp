@@ -20,6 +20,9 @@ class Fpga {
  public:
   virtual ~Fpga() = default;
   virtual void step() = 0;  // one clock
+  // Up to n clocks at once when nothing would happen in them but time passing (no bus cycle,
+  // no frame event): the same state as that many step()s. Returns how many (0: step() now).
+  virtual std::uint64_t skip(std::uint64_t n) = 0;
   virtual std::uint64_t cycle() const = 0;
   virtual void queue_bus_write(std::uint8_t address, std::uint8_t value) = 0;
   virtual void queue_bus_read(std::uint8_t address) = 0;
@@ -28,7 +31,11 @@ class Fpga {
   virtual void start(int frames, cosim::FrameSource source) = 0;
   virtual bool camera_done() const = 0;
   virtual int frames_started() const = 0;
-  virtual cosim::CosimReport finish() = 0;  // the remaining frames, and every frame's report
+  // The remaining frames, and every frame's report. start() may follow finish() again: the
+  // FPGA runs on (registers, frame counter), each report covers its own start().
+  virtual cosim::CosimReport finish() = 0;
+  // Every byte of the video port from now on also goes to `sink` (empty: none).
+  virtual void set_video_sink(cosim::VideoSink sink) = 0;
 };
 
 // Clocks of one MOVX cycle on the bus (McuBusDriver's default timing: gap 2, setup 1,
@@ -40,6 +47,8 @@ inline constexpr int kBusCycleClocks = 12;
 struct EngineShape {
   int window = 0;
   int num_units = 0;
+  int width = 0;   // the image size the engine takes (CMake STEREOWALK_ENGINE_WIDTH/HEIGHT)
+  int height = 0;
 };
 EngineShape engine_shape();
 

@@ -37,6 +37,8 @@ class UartReceiver {
   explicit UartReceiver(double cycles_per_bit);
   // Samples the line for one cycle; a byte when its stop bit has been sampled.
   std::optional<UartByte> tick(int level);
+  // tick(1) would change nothing (no byte coming in, the line seen high).
+  bool idle() const { return !receiving_ && line_was_high_; }
 
  private:
   double cycles_per_bit_;

@@ -44,7 +44,9 @@ class EngineCosim {
   //   while (!sim.camera_done()) { sim.step(); ... queue_bus_*, bus_idle(), take_read() }
   //   CosimReport r = sim.finish();         // waits for the last outputs and checks them
   // A frame start waits while a bus cycle is queued or running (the expected registers follow the
-  // writes as they are queued).
+  // writes as they are queued). start() may follow finish() any number of times: the engine
+  // runs on (its frame numbers continue), each report covers the frames of its own start()
+  // (input_index counts from 0 in each).
   void start(int frames, FrameSource source, const std::vector<ScheduledWrite>& writes = {});
   void step();  // one clock cycle (the camera idles, with garbage on its inputs, when done)
   bool camera_done() const;
@@ -55,6 +57,8 @@ class EngineCosim {
   bool bus_idle() const;
   std::uint8_t take_read();  // the oldest completed read (throws if there is none)
   std::uint64_t cycle() const;
+  // Every byte of the video port from now on also goes to `sink` (empty: none).
+  void set_video_sink(VideoSink sink);
 
  private:
   class Impl;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -87,5 +88,9 @@ struct CosimReport {
 // Supplies input frame k when the camera starts sending it (so that a camera model can apply
 // the sensor settings of that moment).
 using FrameSource = std::function<FramePair(int k)>;
+
+// Takes the bytes of the video port as they leave it (sample 0 of a word first), for a host
+// that decodes the stream itself.
+using VideoSink = std::function<void(std::span<const std::uint8_t> bytes)>;
 
 }  // namespace stereowalk::cosim

@@ -17,27 +17,40 @@
 #include "stereowalk/mapping/grid_map.hpp"
 #include "stereowalk/mapping/occupancy_grid.hpp"
 #include "stereowalk/nav/nav_world.hpp"
+#include "stereowalk/nav/stereo_head.hpp"
 #include "stereowalk/planning/planner.hpp"
 
 namespace stereowalk::nav {
 
 struct NavSettings {
   std::uint64_t seed = 1;
+  Engine engine = Engine::kModel;         // the board's FPGA: the model or the Verilated RTL
   int max_steps = 250;                    // the walk ends after this many steps
   double calibration_error_rad = 0.0087;  // each joint sensor off by +- this (0.5 degree)
   int supersample = 2;                    // the renderer's, per pixel side
   double body_radius = 0.08;              // metres: the body's footprint, for collisions
   double foot_radius = 0.045;             // metres: a foot's footprint
-  int replan_frames = 5;                  // plan again at least this often
+  double look_before_step = 0.45;         // metres of the path ahead that must have been seen
+  double min_look = 0.2;                  // metres: nearer ground was seen on the way there
+  double look_bearing = 1.2;              // radians either side of the heading the head can see
+  int look_frames = 20;                   // frames of looking at unseen ground before it counts
+                                          // as no floor
   int give_up_plans = 30;                 // consecutive plans without a path: unreachable
   planning::PlannerSettings planner = [] {
     planning::PlannerSettings s;
-    s.d0 = 0.15;
-    s.potential_radius = 0.3;
+    s.d0 = 0.25;
+    s.potential_radius = 0.45;
+    // The body (0.08 m), half a cell (where in its cell an obstacle lies), the sway (1.5 cm)
+    // and the odometry's drift against obstacles mapped a while ago (a few cm).
+    s.robot_radius = 0.15;
     s.unknown = planning::UnknownCells::kCost;
     return s;
   }();
-  mapping::OccupancyGridSettings grid;
+  mapping::OccupancyGridSettings grid = [] {
+    mapping::OccupancyGridSettings g;
+    g.hit_probability = 0.6;  // two frames of evidence make an obstacle, not one stray frame
+    return g;
+  }();
 };
 
 // One frame of the walk (the truth and what the host believed).
@@ -64,7 +77,13 @@ struct NavMetrics {
   std::uint64_t steps = 0, frames = 0;
   std::uint64_t images_dropped = 0, joints_dropped = 0;  // FrameSync's counts
   std::uint64_t frames_processed = 0;                    // paired and through perception
+  std::uint64_t frames_misnumbered = 0;  // decoded with another frame number than sent: refused
   std::uint64_t floor_from_prior = 0;  // frames whose floor was the kinematic prior
+  // Perception against the truth, over every processed frame's points within the grid's range:
+  // points classified obstacle or hole, and those of them that lie on free floor in the true
+  // world (over 5 cm from every box's footprint).
+  std::uint64_t obstacle_points = 0, false_obstacle_points = 0;
+  std::uint64_t cells_never_seen = 0;  // looked at and never seen: marked as no floor
   StageTimes times;
 };
 
@@ -91,6 +110,8 @@ class NavRun {
   // The last rendered left image and its disparity in pixels (+inf none), for pictures.
   const Plane<std::uint8_t>& left_image() const;
   const Plane<float>& disparity() const;
+  // The stereo board's counters: frames, RTL-against-model mismatches, cycles, the link.
+  StereoHead::Stats head_stats() const;
 
  private:
   struct State;

@@ -1,0 +1,109 @@
+// The closed navigation loop on small worlds: it reaches a goal past an obstacle without a
+// collision, ends a walk to a walled-in goal as unreachable, and runs the same on the RTL as on
+// the model engine.
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "stereowalk/nav/nav_loop.hpp"
+#include "stereowalk/nav/nav_world.hpp"
+#include "stereowalk/scene/world.hpp"
+
+namespace nav = stereowalk::nav;
+namespace scene = stereowalk::scene;
+
+namespace {
+
+// Open floor, the goal 1 m ahead, a box half in the way.
+nav::NavWorld box_in_the_way() {
+  nav::NavWorld w;
+  w.name = "box_in_the_way";
+  w.world.floor = scene::Carpet{3};
+  w.start = {0.0, 0.0};
+  w.goal = {1.0, 0.0};
+  w.world.boxes.push_back({{0.5, 0.08, 0.15}, {0.2, 0.2, 0.3}, 0.3, scene::Speckle{4}});
+  w.world.boxes.push_back(scene::make_wall({2.2, -2.0}, {2.2, 2.0}, 1.0, 0.1, scene::Speckle{5}));
+  return w;
+}
+
+nav::NavSettings fast_settings() {
+  nav::NavSettings s;
+  s.supersample = 1;  // the loop's decisions, not the images' finish
+  return s;
+}
+
+nav::NavMetrics run(nav::NavRun& r) {
+  while (r.advance()) {
+  }
+  return r.metrics();
+}
+
+}  // namespace
+
+TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
+  nav::NavSettings s = fast_settings();
+  s.max_steps = 80;
+  nav::NavRun r(box_in_the_way(), s);
+  const nav::NavMetrics m = run(r);
+  std::cout << "status " << m.status << ", " << m.steps << " steps, walked " << m.walked_length
+            << " m (shortest " << m.shortest_length << " m), closest " << m.min_clearance
+            << " m\n";
+  EXPECT_EQ(m.status, "reached");
+  EXPECT_TRUE(m.reached);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_GT(m.min_clearance, 0.0);
+  EXPECT_LT(m.walked_length, 1.5 * m.shortest_length);
+  EXPECT_EQ(m.frames_misnumbered, 0u);
+  EXPECT_GT(m.frames_processed, m.frames * 9 / 10);  // a few lost to the robot's drops only
+  // The trajectory holds every frame; truth and estimate stay close (odometry drift only).
+  ASSERT_EQ(r.trajectory().size(), m.frames);
+  EXPECT_LT((r.trajectory().back().truth - r.trajectory().back().estimate).head<2>().norm(), 0.1);
+}
+
+TEST(NavLoop, AWalledInGoalEndsUnreachable) {
+  nav::NavWorld w = box_in_the_way();
+  w.world.boxes.clear();
+  // A closed pen of 0.4 m walls around the goal.
+  for (const auto& [a, b] : {std::pair{Eigen::Vector2d(0.7, -0.3), Eigen::Vector2d(1.3, -0.3)},
+                             std::pair{Eigen::Vector2d(1.3, -0.3), Eigen::Vector2d(1.3, 0.3)},
+                             std::pair{Eigen::Vector2d(1.3, 0.3), Eigen::Vector2d(0.7, 0.3)},
+                             std::pair{Eigen::Vector2d(0.7, 0.3), Eigen::Vector2d(0.7, -0.3)}})
+    w.world.boxes.push_back(scene::make_wall(a, b, 0.4, 0.05, scene::Speckle{9}));
+  nav::NavSettings s = fast_settings();
+  s.max_steps = 150;
+  nav::NavRun r(w, s);
+  const nav::NavMetrics m = run(r);
+  std::cout << "status " << m.status << " after " << m.steps << " steps, " << m.frames
+            << " frames\n";
+  EXPECT_EQ(m.status, "unreachable");
+  EXPECT_FALSE(m.reached);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_EQ(m.shortest_length, 0.0);  // the truth agrees: no path
+}
+
+#ifdef STEREOWALK_TEST_RTL
+// The same walk on the Verilated RTL and on the model engine: every frame bit-identical (the
+// board checks each RTL frame against the model), hence the same decisions and trajectory.
+TEST(NavLoop, RtlAndModelWalkTheSameWay) {
+  constexpr int kFrames = 40;
+  std::vector<nav::TrajectoryPoint> model, rtl;
+  for (const nav::Engine engine : {nav::Engine::kModel, nav::Engine::kRtl}) {
+    nav::NavSettings s = fast_settings();
+    s.engine = engine;
+    nav::NavRun r(box_in_the_way(), s);
+    for (int f = 0; f < kFrames && r.advance(); ++f) {
+    }
+    (engine == nav::Engine::kModel ? model : rtl) = r.trajectory();
+    EXPECT_EQ(r.head_stats().frames_mismatched, 0u);
+    EXPECT_EQ(r.head_stats().frames, static_cast<std::uint64_t>(kFrames));
+  }
+  ASSERT_EQ(model.size(), rtl.size());
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    EXPECT_EQ(model[i].truth, rtl[i].truth) << "frame " << i;
+    EXPECT_EQ(model[i].estimate, rtl[i].estimate) << "frame " << i;
+    EXPECT_EQ(model[i].head_pan, rtl[i].head_pan) << "frame " << i;
+  }
+  EXPECT_NE(model.back().truth, model.front().truth);  // it did walk
+}
+#endif
