@@ -3,27 +3,30 @@
 # FIRST .. FIRST+COUNT-1, two at a time, one JSON line per run in OUT/runs.jsonl, and a summary:
 # reached (of the worlds whose goal the true world lets a robot reach), collisions, walked path
 # against the shortest collision-free path, the ends of the unreachable ones, frames per second.
-#   scripts/nav_eval.sh [COUNT=30] [FIRST=1] [ENGINE=model] [OUT=build/nav_eval]
+#   scripts/nav_eval.sh [COUNT=30] [FIRST=1] [ENGINE=model] [OUT=build/nav_eval] [SUPERSAMPLE=2]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 count=${1:-30}
 first=${2:-1}
 engine=${3:-model}
 out=${4:-build/nav_eval}
-bin=build/release/sim/cli/stereowalk
+supersample=${5:-2}
+bin=${STEREOWALK_BIN:-build/release/sim/cli/stereowalk}  # another build: STEREOWALK_BIN=...
 [ -x "$bin" ] || { echo "nav_eval: build first (scripts/build.sh)" >&2; exit 2; }
 mkdir -p "$out"
 : > "$out/runs.jsonl.partial"
 seq "$first" $((first + count - 1)) | xargs -P 2 -I{} sh -c \
-  "'$bin' nav --world random --seed {} --engine '$engine' --json 2>/dev/null \
+  "'$bin' nav --world random --seed {} --engine '$engine' --supersample $supersample --json 2>/dev/null \
      >> '$out/runs.jsonl.partial' || true"
 mv "$out/runs.jsonl.partial" "$out/runs.jsonl"
 python3 - "$out/runs.jsonl" <<'PY'
 import json, sys
 runs = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
 runs.sort(key=lambda r: r["world"])
-reachable = [r for r in runs if r["shortest_length_m"] > 0]
-walled = [r for r in runs if r["shortest_length_m"] == 0]
+# Reachable: the true world has a path keeping the robot's safety radius (metrics.json's
+# reachable_keeping_margin); the others end in a clear status, which is listed.
+reachable = [r for r in runs if r["reachable_keeping_margin"]]
+walled = [r for r in runs if not r["reachable_keeping_margin"]]
 reached = [r for r in reachable if r["reached"]]
 ratios = [r["walked_length_m"] / r["shortest_length_m"] for r in reached]
 collisions = sum(r["collisions"] for r in runs)
@@ -38,7 +41,7 @@ if reachable:
 if ratios:
     print(f'walked / shortest (reached): mean {sum(ratios) / len(ratios):.3f}, worst {max(ratios):.3f}')
 print(f'collisions (frames and foot landings, all runs): {collisions}')
-print(f'walled-in goals: {len(walled)}, their ends: ' +
+print(f'goals without a path keeping the safety radius: {len(walled)}, their ends: ' +
       (", ".join(sorted({r["status"] for r in walled})) if walled else "-"))
 if runs:
     host = sum(r["ms_per_frame"]["host_perception"] + r["ms_per_frame"]["host_planning"] for r in runs) / len(runs)

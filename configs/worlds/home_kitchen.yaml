@@ -7,15 +7,15 @@ name: home_kitchen
 start: [ 0.4, 0.6 ]
 start_yaw: 0.0
 goal: [ 3.2, 2.3 ]
-goal_radius: 0.12
+goal_radius: 0.25
 floor: { texture: carpet, seed: 31 }
 walls:
   - { from: [ 0.0, 0.0 ], to: [ 3.0, 0.0 ], height: 0.9, thickness: 0.06, texture: speckle, seed: 32 }
   - { from: [ 0.0, 0.0 ], to: [ 0.0, 1.8 ], height: 0.9, thickness: 0.06, texture: speckle, seed: 33 }
-  - { from: [ 3.0, 0.0 ], to: [ 3.0, 1.8 ], height: 0.9, thickness: 0.06, texture: stripes }
+  - { from: [ 3.0, 0.0 ], to: [ 3.0, 1.8 ], height: 0.9, thickness: 0.06, texture: wood, seed: 39 }
   # The wall between kitchen and hallway, with a 0.7 m door at x 2.1 .. 2.8.
-  - { from: [ 0.0, 1.8 ], to: [ 2.1, 1.8 ], height: 0.9, thickness: 0.08, texture: stripes }
-  - { from: [ 2.8, 1.8 ], to: [ 3.0, 1.8 ], height: 0.9, thickness: 0.08, texture: stripes }
+  - { from: [ 0.0, 1.8 ], to: [ 2.1, 1.8 ], height: 0.9, thickness: 0.08, texture: wood, seed: 39 }
+  - { from: [ 2.8, 1.8 ], to: [ 3.0, 1.8 ], height: 0.9, thickness: 0.08, texture: wood, seed: 39 }
   # The hallway beyond.
   - { from: [ 0.0, 2.8 ], to: [ 4.5, 2.8 ], height: 0.9, thickness: 0.06, texture: speckle, seed: 34 }
   - { from: [ 3.0, 1.8 ], to: [ 4.5, 1.8 ], height: 0.9, thickness: 0.06, texture: speckle, seed: 35 }

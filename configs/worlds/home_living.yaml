@@ -8,12 +8,12 @@ name: home_living
 start: [ 0.45, 1.0 ]
 start_yaw: 0.0
 goal: [ 3.7, 1.9 ]
-goal_radius: 0.12
+goal_radius: 0.25
 floor: { texture: wood, seed: 21 }
 walls:
   # The rooms' outer walls (textured wallpaper).
-  - { from: [ 0.0, 0.0 ], to: [ 4.6, 0.0 ], height: 0.9, thickness: 0.06, texture: stripes }
-  - { from: [ 0.0, 2.8 ], to: [ 4.6, 2.8 ], height: 0.9, thickness: 0.06, texture: stripes }
+  - { from: [ 0.0, 0.0 ], to: [ 4.6, 0.0 ], height: 0.9, thickness: 0.06, texture: wood, seed: 29 }
+  - { from: [ 0.0, 2.8 ], to: [ 4.6, 2.8 ], height: 0.9, thickness: 0.06, texture: wood, seed: 29 }
   - { from: [ 0.0, 0.0 ], to: [ 0.0, 2.8 ], height: 0.9, thickness: 0.06, texture: speckle, seed: 22 }
   - { from: [ 4.6, 0.0 ], to: [ 4.6, 2.8 ], height: 0.9, thickness: 0.06, texture: speckle, seed: 23 }
   # The partition, plain white, with a 0.7 m doorway at y 1.3 .. 2.0.

@@ -32,6 +32,7 @@ struct NavOptions {
   std::string engine = "model";
   int max_steps = 250;
   int snapshot_every = 30;
+  int supersample = 2;
   int video_every = 3;  // camera frames per video frame (10 frames/s: plays in real time)
   std::filesystem::path out;
   bool json = false;
@@ -49,6 +50,7 @@ nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w,
           {"min_clearance_m", m.min_clearance},
           {"walked_length_m", m.walked_length},
           {"shortest_length_m", m.shortest_length},
+          {"reachable_keeping_margin", m.reachable},
           {"path_ratio", m.shortest_length > 0 ? m.walked_length / m.shortest_length : 0.0},
           {"steps", m.steps},
           {"frames", m.frames},
@@ -86,6 +88,7 @@ void run_nav(const NavOptions& o) {
   settings.seed = o.seed;
   settings.max_steps = o.max_steps;
   settings.engine = engine;
+  settings.supersample = o.supersample;
   nav::NavRun run(world, settings);
 
   io::OutputSet outputs(o.out.empty() ? std::filesystem::path(".") : o.out);
@@ -172,6 +175,21 @@ void run_nav(const NavOptions& o) {
     png.robot = mapping::RobotPose2d{run.estimated_pose().head<2>(), run.estimated_pose().z()};
     outputs.add("map.png",
                 [&](const auto& path) { mapping::write_grid_png(path, final_map, png); });
+    // The true world from above with the true walked path (the host never sees this one).
+    std::vector<Eigen::Vector2d> walked;
+    for (const auto& t : run.trajectory())
+      if (walked.empty() || (t.truth.head<2>() - walked.back()).norm() >= 0.02)
+        walked.push_back(t.truth.head<2>());
+    const mapping::GridMap truth = nav::true_world_map(world, 0.02, walked);
+    mapping::GridPngOptions world_png;
+    world_png.pixels_per_cell = 2;
+    world_png.path = walked;
+    world_png.arrow_spacing_cells = 15;
+    world_png.robot_length_cells = 12;
+    world_png.robot = mapping::RobotPose2d{run.trajectory().back().truth.head<2>(),
+                                           run.trajectory().back().truth.z()};
+    outputs.add("world.png",
+                [&](const auto& path) { mapping::write_grid_png(path, truth, world_png); });
     video->close();
     outputs.add("run.avi", [&](const auto& path) { std::filesystem::rename(video_partial, path); });
     outputs.commit();
@@ -187,7 +205,7 @@ void run_nav(const NavOptions& o) {
                 static_cast<unsigned long long>(m.frames), m.distance_to_goal, m.collisions,
                 m.min_clearance, m.walked_length, m.shortest_length);
     if (!o.out.empty()) std::printf("  wrote metrics.json, trajectory.csv, map.yaml + map.pgm, "
-                                    "map.png, run.avi, snapshots/ to %s\n", o.out.string().c_str());
+                                    "map.png, world.png, run.avi, snapshots/ to %s\n", o.out.string().c_str());
   }
   if (!m.reached) throw CLI::RuntimeError(1);
 }
@@ -208,6 +226,9 @@ void add_nav_command(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--snapshot-every", opts->snapshot_every, "Frames between grid snapshots")
       ->check(CLI::Range(1, 100000));
+  cmd->add_option("--supersample", opts->supersample,
+                  "Render samples per pixel side (1: 4x faster, more aliasing in the images)")
+      ->check(CLI::Range(1, 8));
   cmd->add_option("--out", opts->out, "Write metrics, trajectory, map and snapshots here");
   cmd->add_flag("--json", opts->json, "Print the metrics as one JSON line");
   cmd->callback([opts] { run_nav(*opts); });

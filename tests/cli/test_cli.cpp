@@ -405,7 +405,7 @@ TEST_F(CliTest, NavWritesEveryOutput) {
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("\"status\":\"max_steps\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"collisions\":0"), std::string::npos) << r.out;
-  for (const char* f : {"metrics.json", "trajectory.csv", "map.yaml", "map.pgm", "map.png",
+  for (const char* f : {"metrics.json", "trajectory.csv", "map.yaml", "map.pgm", "map.png", "world.png",
                         "run.avi", "snapshots/grid_00010.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   // A Motion-JPEG AVI: RIFF ... AVI, and nothing left under a temporary name.

@@ -2,6 +2,7 @@
 // collision, ends a walk to a walled-in goal as unreachable, and runs the same on the RTL as on
 // the model engine.
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -41,6 +42,19 @@ nav::NavMetrics run(nav::NavRun& r) {
 
 }  // namespace
 
+// The built-in worlds leave the robot a way keeping its safety radius (the planner's
+// robot_radius) in the true world: their goals are the robot's to reach.
+TEST(NavWorlds, BuiltInWorldsAreReachableKeepingTheRobotRadius) {
+  for (const char* name : {"robodex", "home_living", "home_kitchen"}) {
+    const nav::NavRun r(nav::load_nav_world(name, 1,
+                                            std::filesystem::path(STEREOWALK_SOURCE_DIR) /
+                                                "configs" / "worlds"),
+                        nav::NavSettings{});
+    EXPECT_TRUE(r.metrics().reachable) << name;
+    EXPECT_GT(r.metrics().shortest_length, 0.0) << name;
+  }
+}
+
 TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   nav::NavSettings s = fast_settings();
   s.max_steps = 80;
@@ -49,7 +63,7 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   std::cout << "status " << m.status << ", " << m.steps << " steps, walked " << m.walked_length
             << " m (shortest " << m.shortest_length << " m), closest " << m.min_clearance
             << " m\n";
-  EXPECT_EQ(m.status, "reached");
+  EXPECT_EQ(m.status, "arrived");
   EXPECT_TRUE(m.reached);
   EXPECT_EQ(m.collisions, 0);
   EXPECT_GT(m.min_clearance, 0.0);

@@ -52,15 +52,7 @@ Eigen::Vector3d stance(const kinematics::HumanoidModel& model,
 // footprints on a 2 cm grid, widened by the radius, A* without potential.
 double shortest_true_path(const NavWorld& w, double radius) {
   constexpr double kCell = 0.02;
-  Eigen::Vector2d lo = w.start.cwiseMin(w.goal) - Eigen::Vector2d(1.0, 1.0);
-  Eigen::Vector2d hi = w.start.cwiseMax(w.goal) + Eigen::Vector2d(1.0, 1.0);
-  const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) / kCell));
-  const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) / kCell));
-  mapping::GridMap map(width, height, kCell, 0.0f);
-  map.origin = lo;
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      if (clearance(w.world, map.centre_of(x, y)) < radius) map.at(x, y) = 1.0f;
+  mapping::GridMap map = true_world_map(w, kCell, {}, radius);
   planning::PlannerSettings s;
   s.use_potential = false;
   s.keep_margin = false;
@@ -246,6 +238,7 @@ NavRun::NavRun(NavWorld world, NavSettings settings)
                        s.odometry->support_foot());
   s.last_truth = stance(s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
   s.metrics.shortest_length = shortest_true_path(s.world, s.settings.body_radius);
+  s.metrics.reachable = shortest_true_path(s.world, s.settings.planner.robot_radius) > 0;
   s.metrics.min_clearance = std::numeric_limits<double>::infinity();
 }
 
@@ -381,7 +374,10 @@ bool NavRun::advance() {
   // ---- Planning, walking and the head ----
   t = Clock::now();
   const double to_goal_estimated = (s.world.goal - s.grid_pose.head<2>()).norm();
-  const bool reached_estimate = to_goal_estimated <= s.world.goal_radius;
+  // The robot aims at the goal itself and stops near it, so that the odometry's drift may
+  // still leave it within the world's goal radius.
+  const bool reached_estimate =
+      to_goal_estimated <= std::min(s.settings.arrival_radius, s.world.goal_radius);
   if (!s.robot->walking() && !reached_estimate) s.decide(static_cast<std::uint32_t>(m.frames));
   m.times.planning += ms_since(t);
 
@@ -406,7 +402,7 @@ bool NavRun::advance() {
 
   m.distance_to_goal = (s.world.goal - truth.head<2>()).norm();
   if (reached_estimate && !s.robot->walking()) {
-    m.status = "reached";
+    m.status = "arrived";  // as the host believes: `reached` says whether it is so
     s.finished = true;
   } else if (m.steps >= static_cast<std::uint64_t>(s.settings.max_steps)) {
     m.status = "max_steps";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -36,7 +37,9 @@ NavVideo::NavVideo(const std::filesystem::path& path, double fps, int width, int
   writer_->video.open(path.string(), cv::CAP_OPENCV_MJPEG,
                       cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size);
   if (!writer_->video.isOpened()) throw io::IoError(path, "cannot open for writing a video");
-  writer_->video.set(cv::VIDEOWRITER_PROP_QUALITY, 50);  // the frames are camera noise: a quarter of the default size
+  // Quality 50: the panels are camera noise and false colour, which JPEG finds expensive (the
+  // writer takes it through set(), not through open()'s parameters).
+  writer_->video.set(cv::VIDEOWRITER_PROP_QUALITY, 50);
   writer_->canvas.create(size, CV_8UC3);
 }
 

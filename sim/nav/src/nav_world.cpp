@@ -107,6 +107,7 @@ NavWorld random_nav_world(std::uint64_t seed) {
   w.start = {0.0, 0.0};
   w.goal = {length, -0.4 + 0.8 * u(1)};
   w.start_yaw = std::atan2(w.goal.y(), w.goal.x());
+  w.goal_radius = 0.2;  // 3 m and more of walking: the odometry drifts by up to about 0.15 m
   const int boxes = 4 + static_cast<int>(u(2) * 5);
   for (int b = 0, k = 10; b < boxes; ++b, k += 10) {
     const Eigen::Vector3d size(0.1 + 0.3 * u(k), 0.1 + 0.3 * u(k + 1), 0.05 + 0.5 * u(k + 2));
@@ -134,6 +135,25 @@ NavWorld load_nav_world(const std::string& name_or_path, std::uint64_t seed,
     return read_nav_world(builtin);
   }
   return read_nav_world(name_or_path);
+}
+
+mapping::GridMap true_world_map(const NavWorld& w, double cell,
+                                const std::vector<Eigen::Vector2d>& around, double inflate) {
+  Eigen::Vector2d lo = w.start.cwiseMin(w.goal), hi = w.start.cwiseMax(w.goal);
+  for (const Eigen::Vector2d& p : around) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  lo -= Eigen::Vector2d(1.0, 1.0);  // room to walk around everything
+  hi += Eigen::Vector2d(1.0, 1.0);
+  const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) / cell));
+  const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) / cell));
+  mapping::GridMap map(width, height, cell, 0.0f);
+  map.origin = lo;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      if (clearance(w.world, map.centre_of(x, y)) <= inflate) map.at(x, y) = 1.0f;
+  return map;
 }
 
 double clearance(const scene::World& world, const Eigen::Vector2d& p) {

@@ -26,6 +26,8 @@ struct NavSettings {
   std::uint64_t seed = 1;
   Engine engine = Engine::kModel;         // the board's FPGA: the model or the Verilated RTL
   int max_steps = 250;                    // the walk ends after this many steps
+  double arrival_radius = 0.06;           // metres: the host stops this near the goal (as it
+                                          // believes; the world's goal_radius judges the truth)
   double calibration_error_rad = 0.0087;  // each joint sensor off by +- this (0.5 degree)
   int supersample = 2;                    // the renderer's, per pixel side
   double body_radius = 0.08;              // metres: the body's footprint, for collisions
@@ -38,11 +40,12 @@ struct NavSettings {
   int give_up_plans = 30;                 // consecutive plans without a path: unreachable
   planning::PlannerSettings planner = [] {
     planning::PlannerSettings s;
-    s.d0 = 0.25;
-    s.potential_radius = 0.45;
-    // The body (0.08 m), half a cell (where in its cell an obstacle lies), the sway (1.5 cm)
-    // and the odometry's drift against obstacles mapped a while ago (a few cm).
-    s.robot_radius = 0.15;
+    s.d0 = 0.28;
+    s.potential_radius = 0.5;
+    // The body (0.08 m) and 0.1 m for what the map gets wrong near it: half a cell (where in
+    // its cell an obstacle lies), the sway (1.5 cm), the odometry's drift against obstacles
+    // mapped a while ago and box faces mapped a few cm deep (both measured: up to 5 cm).
+    s.robot_radius = 0.18;
     s.unknown = planning::UnknownCells::kCost;
     return s;
   }();
@@ -67,13 +70,17 @@ struct StageTimes {  // milliseconds, summed over the run
 };
 
 struct NavMetrics {
-  std::string status = "walking";  // reached, max_steps, unreachable
+  std::string status = "walking";  // arrived (the host believes it is at the goal), max_steps,
+                                   // unreachable
   bool reached = false;            // the true position within goal_radius of the goal
   double distance_to_goal = 0;     // true, metres, at the end
   int collisions = 0;              // body positions (frames) and foot landings overlapping a box
   double min_clearance = 0;        // of the true body footprint over the walk, metres
   double walked_length = 0;        // true stance-centre path, metres
   double shortest_length = 0;      // shortest collision-free path in the true world, metres
+                                   // (0: none)
+  bool reachable = false;          // a path in the true world keeping planner.robot_radius:
+                                   // one the robot is built to take
   std::uint64_t steps = 0, frames = 0;
   std::uint64_t images_dropped = 0, joints_dropped = 0;  // FrameSync's counts
   std::uint64_t frames_processed = 0;                    // paired and through perception

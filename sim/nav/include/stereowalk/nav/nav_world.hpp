@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "stereowalk/mapping/grid_map.hpp"
 #include "stereowalk/scene/world.hpp"
 
 namespace stereowalk::nav {
@@ -34,6 +35,12 @@ NavWorld random_nav_world(std::uint64_t seed);
 // or a path to a file.
 NavWorld load_nav_world(const std::string& name_or_path, std::uint64_t seed,
                         const std::filesystem::path& config_dir);
+
+// The true world from above on a grid of `cell` metres around start, goal and `around` (occupancy
+// 1 inside a box's footprint, 0 elsewhere): for pictures and the true shortest path.
+mapping::GridMap true_world_map(const NavWorld& world, double cell,
+                                const std::vector<Eigen::Vector2d>& around = {},
+                                double inflate = 0.0);
 
 // The distance on the floor from p to the nearest box's footprint (0 inside one), metres: the
 // true world's clearance, for collisions and the metrics.
