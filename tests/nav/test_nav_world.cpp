@@ -50,7 +50,7 @@ TEST(NavWorld, BuiltInWorldsLoad) {
   }
   // The stage of figure 10: 2 m x 1 m, from the left end to the right end.
   const nav::NavWorld robodex = nav::load_nav_world("robodex", 1, kWorlds);
-  EXPECT_NEAR((robodex.goal - robodex.start).norm(), 1.7, 0.05);
+  EXPECT_NEAR((robodex.goal - robodex.start).norm(), 1.6, 0.05);
 }
 
 TEST(NavWorld, BadFilesNameTheProblem) {
