@@ -328,6 +328,7 @@ bool NavRun::advance() {
               wrap(pose.z() - s.grid_pose.z()));
   s.grid_pose = pose;
 
+  double truth_ms = 0;
   for (auto& p : pairs) {
     const auto history = s.support_history.find(p.frame_number);
     if (history == s.support_history.end()) continue;
@@ -341,6 +342,8 @@ bool NavRun::advance() {
     if (e.source == perception::FloorSource::kNone) continue;
     m.floor_from_prior += e.source != perception::FloorSource::kExtracted;
     s.floor.classify(s.kept, e.floor, s.classified);
+    // (The truth's check is the simulator's, not the host's: left out of the host's time.)
+    const auto truth_start = Clock::now();
     if (const auto truth = s.true_camera.find(p.frame_number); truth != s.true_camera.end()) {
       const double range2 = s.settings.grid.max_range * s.settings.grid.max_range;
       for (std::size_t i = 0; i < s.kept.size(); ++i) {
@@ -354,6 +357,7 @@ bool NavRun::advance() {
         m.false_obstacle_points += clearance(s.world.world, w.head<2>()) > 0.05;
       }
     }
+    truth_ms += ms_since(truth_start);
     const auto tm = Clock::now();
     // The floor frame in the grid: at the camera's foot point, along its view direction.
     const Eigen::Vector3d forward = world_from_camera.linear().col(2);
@@ -366,7 +370,7 @@ bool NavRun::advance() {
     m.times.mapping += ms_since(tm);
     ++m.frames_processed;
   }
-  m.times.perception += ms_since(t);
+  m.times.perception += ms_since(t) - truth_ms;
   const auto& counters = s.sync.counters();
   m.images_dropped = counters.images_dropped.total();
   m.joints_dropped = counters.joints_dropped.total();
