@@ -12,6 +12,6 @@ target_link_libraries(stereowalk_nav_head PUBLIC stereowalk_board stereowalk_cos
 add_library(stereowalk_nav src/nav_world.cpp src/nav_loop.cpp src/nav_video.cpp)
 target_include_directories(stereowalk_nav PUBLIC include)
 target_link_libraries(stereowalk_nav PUBLIC stereowalk_scene stereowalk_mapping stereowalk_planning
-  stereowalk_hls stereowalk_nav_head
-  PRIVATE stereowalk_robot stereowalk_kinematics stereowalk_perception stereowalk_video
+  stereowalk_hls stereowalk_nav_head stereowalk_robot stereowalk_perception
+  PRIVATE stereowalk_kinematics stereowalk_video
   stereowalk_geometry stereowalk_io opencv_core opencv_imgproc opencv_videoio stereowalk_warnings)

@@ -1,6 +1,7 @@
 // The closed navigation loop on small worlds: it reaches a goal past an obstacle without a
 // collision, ends a walk to a walled-in goal as unreachable, and runs the same on the RTL as on
 // the model engine.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -12,6 +13,7 @@
 #include "stereowalk/scene/world.hpp"
 
 namespace nav = stereowalk::nav;
+namespace robot = stereowalk::robot;
 namespace scene = stereowalk::scene;
 
 namespace {
@@ -41,6 +43,41 @@ nav::NavMetrics run(nav::NavRun& r) {
 }
 
 }  // namespace
+
+// A target behind the robot: it turns one way until it faces it, not left and right by turns
+// as the heading error wraps around pi (which left a robot stepping on the spot for minutes).
+TEST(StepToward, TurnsOneWayTowardATargetBehind) {
+  const robot::StepLimits limits;
+  for (const double side : {1e-3, -1e-3}) {  // just left or just right of straight behind
+    Eigen::Vector3d pose(0.0, 0.0, 0.0);
+    const Eigen::Vector2d target(-0.5, side);
+    double last_turn = 0.0, turned = 0.0;
+    int steps = 0;
+    for (; steps < 30; ++steps) {
+      const auto step = nav::step_toward(pose, target, last_turn);
+      ASSERT_TRUE(step.has_value());
+      if (step->forward > 0) break;  // facing it: walking
+      const double turn = std::clamp(step->turn, -limits.max_turn, limits.max_turn);
+      if (steps > 0) {
+        EXPECT_GT(turn * last_turn, 0.0) << "step " << steps << " turned back";
+      }
+      pose.z() += turn;
+      turned += turn;
+      last_turn = turn;
+    }
+    EXPECT_LT(steps, 12) << "side " << side;  // pi / 0.35 = 9 turning steps
+    EXPECT_NEAR(std::abs(turned), std::numbers::pi, 0.35);
+  }
+  // Facing the target: forward, no sideways on the way; sideways on the last 10 cm.
+  const auto ahead = nav::step_toward({0, 0, 0}, {0.3, 0.02}, 0.0);
+  ASSERT_TRUE(ahead.has_value());
+  EXPECT_GT(ahead->forward, 0.0);
+  EXPECT_EQ(ahead->sideways, 0.0);
+  const auto near = nav::step_toward({0, 0, 0}, {0.06, 0.01}, 0.0);
+  ASSERT_TRUE(near.has_value());
+  EXPECT_DOUBLE_EQ(near->sideways, 0.01);
+  EXPECT_FALSE(nav::step_toward({0.3, 0.02, 0.0}, {0.3, 0.02}, 0.0).has_value());  // there
+}
 
 // The built-in worlds leave the robot a way keeping its safety radius (the planner's
 // robot_radius) in the true world: their goals are the robot's to reach.
@@ -72,9 +109,11 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   EXPECT_LT(m.walked_length, 1.8 * m.shortest_length);
   EXPECT_EQ(m.frames_misnumbered, 0u);
   EXPECT_GT(m.frames_processed, m.frames * 9 / 10);  // a few lost to the robot's drops only
-  // The trajectory holds every frame; truth and estimate stay close (odometry drift only).
+  // The trajectory holds every frame; truth and estimate stay close (odometry drift only: the
+  // slip the joints do not see, 0.1 m after 1.5 m measured).
   ASSERT_EQ(r.trajectory().size(), m.frames);
-  EXPECT_LT((r.trajectory().back().truth - r.trajectory().back().estimate).head<2>().norm(), 0.1);
+  EXPECT_LT((r.trajectory().back().truth - r.trajectory().back().estimate).head<2>().norm(),
+            0.02 + 0.1 * m.walked_length);
 }
 
 TEST(NavLoop, AWalledInGoalEndsUnreachable) {
@@ -94,6 +133,12 @@ TEST(NavLoop, AWalledInGoalEndsUnreachable) {
             << " frames\n";
   EXPECT_EQ(m.status, "unreachable");
   EXPECT_FALSE(m.reached);
+  // It searched before giving up: stood and looked, then turned in place all around.
+  double turned = 0.0;
+  for (std::size_t i = 1; i < r.trajectory().size(); ++i)
+    turned += std::remainder(r.trajectory()[i].estimate.z() - r.trajectory()[i - 1].estimate.z(),
+                             2 * std::numbers::pi);
+  EXPECT_GT(std::abs(turned), 0.9 * s.give_up_turn);
   EXPECT_EQ(m.collisions, 0);
   EXPECT_EQ(m.shortest_length, 0.0);  // the truth agrees: no path
 }

@@ -67,6 +67,28 @@ double shortest_true_path(const NavWorld& w, double radius) {
 
 }  // namespace
 
+std::optional<robot::StepCommand> step_toward(const Eigen::Vector3d& pose,
+                                              const Eigen::Vector2d& target, double last_turn) {
+  const Eigen::Vector2d d = target - pose.head<2>();
+  double heading_error = wrap(std::atan2(d.y(), d.x()) - pose.z());
+  if (d.norm() <= 0.02 && std::abs(heading_error) <= 0.05) return std::nullopt;
+  // A target nearly behind: keep turning the way the last step turned, or the robot would turn
+  // left and right by turns as the heading error wraps around pi.
+  if (std::abs(heading_error) > std::numbers::pi - 0.6 && heading_error * last_turn < 0)
+    heading_error = std::copysign(std::abs(heading_error), last_turn);
+  const double c = std::cos(pose.z()), sn = std::sin(pose.z());
+  const Eigen::Vector2d local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
+  robot::StepCommand step;
+  step.turn = heading_error;
+  if (std::abs(heading_error) < 0.35 && d.norm() > 0.02) {
+    step.forward = std::clamp(local.x(), 0.0, d.norm());
+    // Sideways only on the last few centimetres: on the way the turn alone steers, and a
+    // sideways correction on top of it overshoots, step after step (a zig-zag).
+    if (d.norm() < 0.1) step.sideways = local.y();
+  }
+  return step;
+}
+
 struct NavRun::State {
   NavWorld world;
   NavSettings settings;
@@ -89,7 +111,10 @@ struct NavRun::State {
   Eigen::Vector3d grid_pose = Eigen::Vector3d::Zero();  // where the grid is centred (estimate)
   std::vector<Eigen::Vector2d> plan;                    // world, estimated
   planning::Gaze gaze;
-  int failed_plans = 0;
+  int failed_plans = 0;      // consecutive plans that got nowhere
+  double searched_turn = 0;  // radians turned in place since the last path to the goal
+  double last_turn = 0;      // of the last step queued
+  bool gave_up = false;
   int looking_frames = 0;  // at ground the path crosses that was never seen
   double camera_height = 0.45;
   NavMetrics metrics;
@@ -105,7 +130,7 @@ struct NavRun::State {
       : world(std::move(w)),
         settings(s),
         camera(scene::stereo_camera(scene::CameraRig{}, 0.45, std::numbers::pi / 6)),
-        floor(camera),
+        floor(camera, settings.floor),
         edges(camera),
         grid(settings.grid),
         planner(settings.planner) {}
@@ -141,6 +166,9 @@ void NavRun::State::decide(std::uint32_t frame) {
       found || (!r.cells.empty() && (r.cells.back() - goal_cell).cast<double>().norm() + 1.5 <
                                         (start - goal_cell).cast<double>().norm());
   failed_plans = progress ? 0 : failed_plans + 1;
+  // A partial path that leads nearer may end where the last one began (around a pen with
+  // the goal inside, for ever): only a whole path ends the search.
+  if (found) searched_turn = 0;
 
   // Ground the path is about to cross that was never seen: the robot looks before it steps.
   // A cell it looked at for a while and still never saw floor in (a plain, texture-less
@@ -190,25 +218,31 @@ void NavRun::State::decide(std::uint32_t frame) {
                                grid_pose.z(), r.cells);
   robot->set_head(gaze.pan, gaze.tilt);
 
+  if (!progress) {
+    // No way: stand and look (the map may change), then turn in place to see all around.
+    if (searched_turn >= settings.give_up_turn) {
+      gave_up = true;  // turned all around, and still no way
+    } else if (failed_plans >= settings.stand_and_look_frames) {
+      robot::StepCommand turn;
+      turn.turn = robot_settings.limits.max_turn;
+      robot->queue_step(turn);
+      last_turn = turn.turn;
+      searched_turn += turn.turn;
+    }
+    return;
+  }
   // The next step: toward the first waypoint at least 10 cm away (or the goal).
-  if (!progress || plan.size() < 2) return;  // no way: stand and look (the map may change)
+  if (plan.size() < 2) return;
   Eigen::Vector2d target = plan.back();
   for (const Eigen::Vector2d& w : plan)
     if ((w - grid_pose.head<2>()).norm() >= 0.10) {
       target = w;
       break;
     }
-  const Eigen::Vector2d d = target - grid_pose.head<2>();
-  const double heading_error = wrap(std::atan2(d.y(), d.x()) - grid_pose.z());
-  const double c = std::cos(grid_pose.z()), sn = std::sin(grid_pose.z());
-  const Eigen::Vector2d local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
-  robot::StepCommand step;
-  step.turn = heading_error;
-  if (std::abs(heading_error) < 0.35 && d.norm() > 0.02) {
-    step.forward = std::clamp(local.x(), 0.0, d.norm());
-    step.sideways = local.y();
+  if (const auto step = step_toward(grid_pose, target, last_turn)) {
+    robot->queue_step(*step);
+    last_turn = step->turn;
   }
-  if (d.norm() > 0.02 || std::abs(heading_error) > 0.05) robot->queue_step(step);
 }
 
 NavRun::NavRun(NavWorld world, NavSettings settings)
@@ -216,6 +250,9 @@ NavRun::NavRun(NavWorld world, NavSettings settings)
   State& s = *s_;
   if (s.settings.max_steps < 1) throw std::invalid_argument("nav: max_steps must be >= 1");
   if (s.settings.supersample < 1) throw std::invalid_argument("nav: supersample must be >= 1");
+  if (s.settings.stand_and_look_frames < 0 || !(s.settings.give_up_turn > 0))
+    throw std::invalid_argument(
+        "nav: stand_and_look_frames must be >= 0 and give_up_turn positive");
   s.camera.camera_height.reset();
   s.camera.camera_pitch.reset();
   s.sensor.supersample = s.settings.supersample;
@@ -411,7 +448,7 @@ bool NavRun::advance() {
   } else if (m.steps >= static_cast<std::uint64_t>(s.settings.max_steps)) {
     m.status = "max_steps";
     s.finished = true;
-  } else if (s.failed_plans >= s.settings.give_up_plans) {
+  } else if (s.gave_up) {
     m.status = "unreachable";
     s.finished = true;
   }

@@ -18,7 +18,9 @@
 #include "stereowalk/mapping/occupancy_grid.hpp"
 #include "stereowalk/nav/nav_world.hpp"
 #include "stereowalk/nav/stereo_head.hpp"
+#include "stereowalk/perception/floor.hpp"
 #include "stereowalk/planning/planner.hpp"
+#include "stereowalk/robot/robot.hpp"
 
 namespace stereowalk::nav {
 
@@ -37,7 +39,11 @@ struct NavSettings {
   double look_bearing = 1.2;              // radians either side of the heading the head can see
   int look_frames = 20;                   // frames of looking at unseen ground before it counts
                                           // as no floor
-  int give_up_plans = 30;                 // consecutive plans without a path: unreachable
+  // Without a path the robot searches before it gives up: it stands and looks for
+  // stand_and_look_frames, then turns in place, a step at a time, so that the cameras see all
+  // around it; a full turn (give_up_turn) without a path ends the walk as unreachable.
+  int stand_and_look_frames = 60;         // 2 s
+  double give_up_turn = 6.3;              // radians turned in place while searching
   planning::PlannerSettings planner = [] {
     planning::PlannerSettings s;
     s.d0 = 0.28;
@@ -48,6 +54,15 @@ struct NavSettings {
     s.robot_radius = 0.18;
     s.unknown = planning::UnknownCells::kCost;
     return s;
+  }();
+  perception::FloorSettings floor = [] {
+    perception::FloorSettings f;
+    // The tails of the engine's disparity error on far floor at supersample 2: with the
+    // perception default of 0.1 px, 1-2% of the floor points beyond 1.25 m were classified
+    // obstacles (random worlds 4 and 9: 90% of all false obstacle points lay there); with
+    // 0.2 px ten times fewer, at a tenth fewer true obstacle points.
+    f.disparity_sigma = 0.2;
+    return f;
   }();
   mapping::OccupancyGridSettings grid = [] {
     mapping::OccupancyGridSettings g;
@@ -93,6 +108,15 @@ struct NavMetrics {
   std::uint64_t cells_never_seen = 0;  // looked at and never seen: marked as no floor
   StageTimes times;
 };
+
+// The next step from `pose` (x, y, yaw, as the host believes) toward `target` (metres): a turn
+// toward it, and forward once facing it within 0.35 rad (the robot clamps each to its step
+// limits); sideways only within 10 cm of it. A target nearly behind (within 0.6 rad of pi) is
+// turned to the side `last_turn` (the previous step's turn) turned to, so that the heading
+// error's wrap at pi does not make the robot turn left and right by turns. nullopt: there
+// (within 2 cm, facing it within 0.05 rad).
+std::optional<robot::StepCommand> step_toward(const Eigen::Vector3d& pose,
+                                              const Eigen::Vector2d& target, double last_turn);
 
 class NavRun {
  public:
