@@ -105,7 +105,7 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   EXPECT_EQ(m.collisions, 0);
   EXPECT_GT(m.min_clearance, 0.0);
   // The shortest path grazes the box with the body; the robot keeps its radius (0.18 m) and
-  // margin (0.28 m) around it, on a 1 m walk a detour of about half a metre (1.54 measured).
+  // margin (0.2 m) around it where there is room: on a 1 m walk a detour of up to half a metre.
   EXPECT_LT(m.walked_length, 1.8 * m.shortest_length);
   EXPECT_EQ(m.frames_misnumbered, 0u);
   EXPECT_GT(m.frames_processed, m.frames * 9 / 10);  // a few lost to the robot's drops only

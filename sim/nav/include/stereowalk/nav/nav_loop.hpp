@@ -46,8 +46,8 @@ struct NavSettings {
   double give_up_turn = 6.3;              // radians turned in place while searching
   planning::PlannerSettings planner = [] {
     planning::PlannerSettings s;
-    s.d0 = 0.28;
-    s.potential_radius = 0.5;
+    s.d0 = 0.2;  // 0.28 kept the body 0.27-0.31 m from every box, at 1.6-2x the shortest path
+    s.potential_radius = 0.4;
     // The body (0.08 m) and 0.1 m for what the map gets wrong near it: half a cell (where in
     // its cell an obstacle lies), the sway (1.5 cm), the odometry's drift against obstacles
     // mapped a while ago and box faces mapped a few cm deep (both measured: up to 5 cm).
