@@ -47,12 +47,17 @@ set(STEREOWALK_RTL_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "RTL sources a
 # A static library for a verilate()d model: compiled without the project's warnings
 # (Verilator's runtime is not -Wextra clean), seen as a system library by its users, always
 # optimized and never instrumented by the sanitizers (generated code; the harnesses that call
-# it are ours and stay instrumented).
+# it are ours and stay instrumented). Optional second argument: the optimization level
+# (default -O2; the unit testbenches' small models take -O1, which compiles faster).
 function(stereowalk_verilated_library name)
+  set(_opt -O2)
+  if(ARGC GREATER 1)
+    set(_opt ${ARGV1})
+  endif()
   add_library(${name} STATIC)
   set_target_properties(${name} PROPERTIES SYSTEM ON)
   add_dependencies(${name} stereowalk_hw_tables)
-  target_compile_options(${name} PRIVATE -O2 -g0
+  target_compile_options(${name} PRIVATE ${_opt} -g0
     $<$<BOOL:${STEREOWALK_SANITIZE}>:-fno-sanitize=all>)
 endfunction()
 

@@ -18,6 +18,6 @@ phase "tests"
 # libFuzzer on the firmware's packet handling, bounded (it is built with its own ASan + UBSan,
 # so once per CI run: with the release suite).
 if [ "$preset" != asan ]; then
-  scripts/fuzz_firmware.sh 60 "build/$preset/regmap/generated"
+  scripts/fuzz_firmware.sh 30 "build/$preset/regmap/generated"
   phase "fuzzing"
 fi

@@ -9,7 +9,7 @@ set(_rtl_verilator_args -Wall --x-assign unique --x-initial unique
 # The verilated model is a library of its own, compiled without the project's warning flags
 # (Verilator's runtime is not -Wextra clean) and included as a system library.
 function(stereowalk_rtl_test name top)
-  stereowalk_verilated_library(${name}_model)
+  stereowalk_verilated_library(${name}_model -O1)  # small frames: compile time over speed
   verilate(${name}_model
     PREFIX V${top}
     TOP_MODULE ${top}
@@ -55,7 +55,7 @@ set(STEREOWALK_RTL_CORE_SOURCES
   ${STEREOWALK_RTL_DIR}/stereo_peak_search.sv
   ${STEREOWALK_RTL_DIR}/stereo_core.sv)
 function(stereowalk_rtl_core_test name width height units)
-  stereowalk_verilated_library(${name}_model)
+  stereowalk_verilated_library(${name}_model -O1)  # small frames: compile time over speed
   verilate(${name}_model
     PREFIX Vtb_stereo_core
     TOP_MODULE tb_stereo_core
