@@ -36,6 +36,7 @@ struct NavOptions {
   int video_every = 3;  // camera frames per video frame (10 frames/s: plays in real time)
   std::filesystem::path out;
   bool json = false;
+  bool odometry_only = false;
 };
 
 nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w,
@@ -61,6 +62,8 @@ nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w,
           {"obstacle_points", m.obstacle_points},
           {"false_obstacle_points", m.false_obstacle_points},
           {"cells_never_seen", m.cells_never_seen},
+          {"pose_corrections", m.pose_corrections},
+          {"estimate_error_m", m.estimate_error},
           {"frames_misnumbered", m.frames_misnumbered},
           {"board",
            {{"frames", head.frames},
@@ -89,6 +92,7 @@ void run_nav(const NavOptions& o) {
   settings.max_steps = o.max_steps;
   settings.engine = engine;
   settings.supersample = o.supersample;
+  settings.correct_odometry = !o.odometry_only;
   nav::NavRun run(world, settings);
 
   io::OutputSet outputs(o.out.empty() ? std::filesystem::path(".") : o.out);
@@ -231,6 +235,9 @@ void add_nav_command(CLI::App& app) {
       ->check(CLI::Range(1, 8));
   cmd->add_option("--out", opts->out, "Write metrics, trajectory, map and snapshots here");
   cmd->add_flag("--json", opts->json, "Print the metrics as one JSON line");
+  cmd->add_flag("--odometry-only", opts->odometry_only,
+                "Walk on odometry alone, as the paper does (no correction of the pose by "
+                "registering what the cameras see against the map)");
   cmd->callback([opts] { run_nav(*opts); });
 }
 

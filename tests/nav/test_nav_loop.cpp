@@ -99,7 +99,8 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   const nav::NavMetrics m = run(r);
   std::cout << "status " << m.status << ", " << m.steps << " steps, walked " << m.walked_length
             << " m (shortest " << m.shortest_length << " m), closest " << m.min_clearance
-            << " m\n";
+            << " m, " << m.pose_corrections << " pose corrections, estimate off by "
+            << m.estimate_error << " m\n";
   EXPECT_EQ(m.status, "arrived");
   EXPECT_TRUE(m.reached);
   EXPECT_EQ(m.collisions, 0);
@@ -109,8 +110,10 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   EXPECT_LT(m.walked_length, 1.8 * m.shortest_length);
   EXPECT_EQ(m.frames_misnumbered, 0u);
   EXPECT_GT(m.frames_processed, m.frames * 9 / 10);  // a few lost to the robot's drops only
-  // The trajectory holds every frame; truth and estimate stay close (odometry drift only: the
-  // slip the joints do not see, 0.1 m after 1.5 m measured).
+  // The trajectory holds every frame; truth and estimate stay close (the slip the joints do not
+  // see, 0.1 m after 1.5 m measured on odometry alone; registration against the map corrects
+  // the heading as the robot passes the box).
+  EXPECT_GT(m.pose_corrections, 0u);
   ASSERT_EQ(r.trajectory().size(), m.frames);
   EXPECT_LT((r.trajectory().back().truth - r.trajectory().back().estimate).head<2>().norm(),
             0.02 + 0.1 * m.walked_length);

@@ -107,6 +107,10 @@ struct NavRun::State {
   perception::FloorExtractor floor;
   perception::EdgeFilter edges;
   mapping::OccupancyGrid grid;
+  mapping::ScanMatcher matcher;
+  // The odometry's correction: the estimated world from odometry's world, a turn about the
+  // vertical and a shift on the floor (identity while no registration has moved the pose).
+  Eigen::Isometry2d correction = Eigen::Isometry2d::Identity();
   planning::Planner planner;
   Eigen::Vector3d grid_pose = Eigen::Vector3d::Zero();  // where the grid is centred (estimate)
   std::vector<Eigen::Vector2d> plan;                    // world, estimated
@@ -133,7 +137,23 @@ struct NavRun::State {
         floor(camera, settings.floor),
         edges(camera),
         grid(settings.grid),
+        matcher(settings.scan_match),
         planner(settings.planner) {}
+
+  // The stance centre as the host estimates it: odometry's, corrected.
+  Eigen::Vector3d estimated_stance() const {
+    const Eigen::Vector3d p =
+        stance(model, odometry->world_from_support_foot(), odometry->support_foot());
+    const Eigen::Vector2d xy = correction * p.head<2>();
+    return {xy.x(), xy.y(), wrap(p.z() + Eigen::Rotation2Dd(correction.linear()).angle())};
+  }
+  // A pose in odometry's world, corrected.
+  Eigen::Isometry3d corrected(const Eigen::Isometry3d& world_from_x) const {
+    Eigen::Isometry3d c = Eigen::Isometry3d::Identity();
+    c.linear().topLeftCorner<2, 2>() = correction.linear();
+    c.translation().head<2>() = correction.translation();
+    return c * world_from_x;
+  }
 
   // Between steps: plan, look, and the next step.
   void decide(std::uint32_t frame);
@@ -271,8 +291,7 @@ NavRun::NavRun(NavWorld world, NavSettings settings)
   s.head = std::make_unique<StereoHead>(head);  // boots the firmware, configures over the link
   s.odometry = std::make_unique<kinematics::Odometry>(
       s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
-  s.grid_pose = stance(s.model, s.odometry->world_from_support_foot(),
-                       s.odometry->support_foot());
+  s.grid_pose = s.estimated_stance();
   s.last_truth = stance(s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
   s.metrics.shortest_length = shortest_true_path(s.world, s.settings.body_radius);
   s.metrics.reachable = shortest_true_path(s.world, s.settings.planner.robot_radius) > 0;
@@ -359,8 +378,7 @@ bool NavRun::advance() {
     s.support_history.erase(s.support_history.begin());
 
   // The grid follows the estimated stance centre (equations 1 and 2 inside).
-  const Eigen::Vector3d pose =
-      stance(s.model, s.odometry->world_from_support_foot(), s.odometry->support_foot());
+  const Eigen::Vector3d pose = s.estimated_stance();
   s.grid.move(pose.x() - s.grid_pose.x(), pose.y() - s.grid_pose.y(),
               wrap(pose.z() - s.grid_pose.z()));
   s.grid_pose = pose;
@@ -371,7 +389,7 @@ bool NavRun::advance() {
     if (history == s.support_history.end()) continue;
     const Eigen::Isometry3d foot_from_camera =
         kinematics::foot_from_camera(s.model, p.joints.angles, p.joints.support_foot);
-    const Eigen::Isometry3d world_from_camera = history->second.first * foot_from_camera;
+    Eigen::Isometry3d world_from_camera = s.corrected(history->second.first * foot_from_camera);
     geometry::disparity_to_points(p.image.disparity, s.camera, 0, s.points);
     s.edges.apply(s.points, s.kept);
     const perception::FloorEstimate e = s.floor.extract(
@@ -397,12 +415,37 @@ bool NavRun::advance() {
     truth_ms += ms_since(truth_start);
     const auto tm = Clock::now();
     // The floor frame in the grid: at the camera's foot point, along its view direction.
-    const Eigen::Vector3d forward = world_from_camera.linear().col(2);
-    Eigen::Isometry2d grid_from_floor = Eigen::Isometry2d::Identity();
-    grid_from_floor.linear() =
-        Eigen::Rotation2Dd(std::atan2(forward.y(), forward.x())).toRotationMatrix();
-    grid_from_floor.translation() =
-        world_from_camera.translation().head<2>() - s.grid_pose.head<2>();
+    const auto floor_in_grid = [&] {
+      const Eigen::Vector3d forward = world_from_camera.linear().col(2);
+      Eigen::Isometry2d grid_from_floor = Eigen::Isometry2d::Identity();
+      grid_from_floor.linear() =
+          Eigen::Rotation2Dd(std::atan2(forward.y(), forward.x())).toRotationMatrix();
+      grid_from_floor.translation() =
+          world_from_camera.translation().head<2>() - s.grid_pose.head<2>();
+      return grid_from_floor;
+    };
+    Eigen::Isometry2d grid_from_floor = floor_in_grid();
+    if (s.settings.correct_odometry) {
+      // Register the frame against the map before it joins it; the correction p' = R p + t
+      // about the robot moves the estimated pose (and so this frame's camera) the same way.
+      const mapping::ScanMatch match = s.matcher.match(s.grid, s.classified, grid_from_floor);
+      if (match.accepted) {
+        const double g = s.settings.correction_gain;
+        const Eigen::Vector2d shift = g * match.shift;
+        const Eigen::Rotation2Dd r(g * match.yaw);
+        // In world terms: p -> grid_pose + R (p - grid_pose) + t.
+        const Eigen::Vector2d about = s.grid_pose.head<2>();
+        Eigen::Isometry2d d = Eigen::Isometry2d::Identity();
+        d.linear() = r.toRotationMatrix();
+        d.translation() = about + shift - r * about;
+        s.correction = d * s.correction;
+        s.grid.move(shift.x(), shift.y(), r.angle());
+        s.grid_pose = s.estimated_stance();
+        world_from_camera = s.corrected(history->second.first * foot_from_camera);
+        grid_from_floor = floor_in_grid();
+        ++m.pose_corrections;
+      }
+    }
     s.grid.update(s.classified, grid_from_floor, static_cast<std::uint32_t>(m.frames));
     m.times.mapping += ms_since(tm);
     ++m.frames_processed;
@@ -442,6 +485,7 @@ bool NavRun::advance() {
                           body_clearance});
 
   m.distance_to_goal = (s.world.goal - truth.head<2>()).norm();
+  m.estimate_error = (s.grid_pose.head<2>() - truth.head<2>()).norm();
   if (reached_estimate && !s.robot->walking()) {
     m.status = "arrived";  // as the host believes: `reached` says whether it is so
     s.finished = true;

@@ -16,6 +16,7 @@
 #include "stereowalk/hls/plane.hpp"
 #include "stereowalk/mapping/grid_map.hpp"
 #include "stereowalk/mapping/occupancy_grid.hpp"
+#include "stereowalk/mapping/scan_match.hpp"
 #include "stereowalk/nav/nav_world.hpp"
 #include "stereowalk/nav/stereo_head.hpp"
 #include "stereowalk/perception/floor.hpp"
@@ -64,6 +65,13 @@ struct NavSettings {
     f.disparity_sigma = 0.2;
     return f;
   }();
+  // The odometry corrected by registering each frame's obstacle points against the grid
+  // (mapping::ScanMatcher): without it the unseen slip's heading drift left 6 of 19 random walks
+  // 0.22-0.38 m off their goal. A share `correction_gain` of each accepted correction is taken,
+  // so that one frame's noisy match moves the pose only part of the way.
+  bool correct_odometry = true;
+  double correction_gain = 0.5;
+  mapping::ScanMatchSettings scan_match;
   mapping::OccupancyGridSettings grid = [] {
     mapping::OccupancyGridSettings g;
     g.hit_probability = 0.6;  // two frames of evidence make an obstacle, not one stray frame
@@ -106,6 +114,8 @@ struct NavMetrics {
   // world (over 5 cm from every box's footprint).
   std::uint64_t obstacle_points = 0, false_obstacle_points = 0;
   std::uint64_t cells_never_seen = 0;  // looked at and never seen: marked as no floor
+  std::uint64_t pose_corrections = 0;  // frames whose registration against the grid moved the pose
+  double estimate_error = 0;           // metres between the estimated and true position, at the end
   StageTimes times;
 };
 
