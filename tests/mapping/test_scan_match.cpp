@@ -215,6 +215,50 @@ TEST(ScanMatch, TheFloorFrameIsTaken) {
                std::invalid_argument);
 }
 
+TEST(ScanMatch, AnOlderMapUnderTheRobotWhereItIsNow) {
+  // reference_every 10: the field is the grid as it was at the first of every ten calls, placed
+  // under the robot by its position: after a walk of 0.3 m (whole cells and a part), the walls
+  // seen from there and turned by 0.6 degree are registered against the field of before.
+  mapping::OccupancyGrid grid = mapped_walls();
+  mapping::ScanMatchSettings settings;
+  settings.reference_every = 10;
+  mapping::ScanMatcher matcher(settings);
+  const mapping::ScanMatch first =
+      matcher.match(grid, seen_off_by(0.0, Eigen::Vector2d::Zero()), Eigen::Isometry2d::Identity());
+  EXPECT_FALSE(first.accepted);
+  const Eigen::Vector2d walked(0.3, 0.05);
+  grid.move(walked.x(), walked.y(), 0.0);
+  // The grid itself now holds a third wall, 0.5 m ahead, which the older field does not know.
+  std::vector<Eigen::Vector2d> third;
+  for (double y = -0.6; y <= 0.6; y += 0.01) third.emplace_back(0.5, y);
+  for (std::uint32_t frame = 11; frame <= 20; ++frame)
+    grid.update(as_points(third, PointClass::kObstacle), Eigen::Isometry2d::Identity(), frame);
+
+  const double yaw = 0.0105;
+  std::vector<Eigen::Vector2d> seen;  // the two walls, from the robot's new position, turned
+  const Eigen::Rotation2Dd r(yaw);
+  for (const Eigen::Vector2d& p : wall_points()) seen.push_back(r.inverse() * (p - walked));
+  const mapping::ScanMatch later = matcher.match(grid, as_points(seen, PointClass::kObstacle),
+                                                 Eigen::Isometry2d::Identity(), walked);
+  ASSERT_TRUE(later.accepted);
+  EXPECT_NEAR(later.yaw, yaw, 1.5 * settings.yaw_step);
+
+  // The third wall: in the grid, not yet in the field (its points lie on nothing mapped) ...
+  std::vector<Eigen::Vector2d> third_seen;
+  for (const Eigen::Vector2d& p : third) third_seen.push_back(r.inverse() * p);
+  const mapping::ScanMatch unknown = matcher.match(
+      grid, as_points(third_seen, PointClass::kObstacle), Eigen::Isometry2d::Identity(), walked);
+  EXPECT_FALSE(unknown.accepted);
+  EXPECT_LT(unknown.uncorrected_score, 0.1);
+  // ... and a matcher rebuilding its field every call knows it.
+  mapping::ScanMatchSettings rebuild;
+  rebuild.reference_every = 1;
+  mapping::ScanMatcher every_call(rebuild);
+  const mapping::ScanMatch known = every_call.match(
+      grid, as_points(third_seen, PointClass::kObstacle), Eigen::Isometry2d::Identity(), walked);
+  EXPECT_GT(known.score, 1.0);
+}
+
 TEST(ScanMatch, RefusesSettingsThatCannotWork) {
   const auto with = [](auto&& change) {
     mapping::ScanMatchSettings s;
@@ -233,6 +277,8 @@ TEST(ScanMatch, RefusesSettingsThatCannotWork) {
   EXPECT_THROW(mapping::ScanMatcher(with([](auto& s) { s.max_points = s.min_points - 1; })),
                std::invalid_argument);
   EXPECT_THROW(mapping::ScanMatcher(with([](auto& s) { s.min_gain = -0.1; })),
+               std::invalid_argument);
+  EXPECT_THROW(mapping::ScanMatcher(with([](auto& s) { s.reference_every = 0; })),
                std::invalid_argument);
 }
 

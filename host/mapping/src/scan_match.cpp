@@ -26,6 +26,7 @@ ScanMatcher::ScanMatcher(ScanMatchSettings settings) : settings_(settings) {
   require(settings_.max_range > 0, "max_range must be positive");
   require(settings_.min_points >= 1 && settings_.max_points >= settings_.min_points,
           "min_points must be >= 1 and max_points >= min_points");
+  require(settings_.reference_every >= 1, "reference_every must be >= 1");
   require(settings_.min_score >= 0 && settings_.min_gain >= 0 && settings_.floor_weight >= 0,
           "min_score, min_gain and floor_weight must be >= 0");
 }
@@ -61,9 +62,11 @@ double ScanMatcher::score(double yaw, const Eigen::Vector2d& shift_cells) const 
 
 ScanMatch ScanMatcher::match(const OccupancyGrid& grid,
                              std::span<const perception::FloorPoint> points,
-                             const Eigen::Isometry2d& grid_from_floor) {
-  if (!grid_from_floor.matrix().allFinite())
-    throw std::invalid_argument("ScanMatcher::match: grid_from_floor must be finite");
+                             const Eigen::Isometry2d& grid_from_floor,
+                             const Eigen::Vector2d& robot_position) {
+  if (!grid_from_floor.matrix().allFinite() || !robot_position.allFinite())
+    throw std::invalid_argument(
+        "ScanMatcher::match: grid_from_floor and robot_position must be finite");
   ScanMatch result;
   const float range2 = static_cast<float>(settings_.max_range * settings_.max_range);
   const auto in_range = [&](const perception::FloorPoint& p) {
@@ -104,18 +107,26 @@ ScanMatch ScanMatcher::match(const OccupancyGrid& grid,
   result.points = static_cast<int>(cells_.size());
 
   // The field: obstacle evidence only (a free or unknown cell says nothing about where an
-  // obstacle point belongs).
-  n_ = grid.cells_per_side();
-  field_.resize(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_));
-  float top = 0.0f;
-  for (int iy = 0; iy < n_; ++iy)
-    for (int ix = 0; ix < n_; ++ix) {
-      const float l = grid.known(ix, iy) ? std::max(grid.log_odds(ix, iy), 0.0f) : 0.0f;
-      field_[static_cast<std::size_t>(ix) + static_cast<std::size_t>(iy) * n_] = l;
-      top = std::max(top, l);
-    }
+  // obstacle point belongs), rebuilt every reference_every calls.
+  const Eigen::Vector2d robot_in_grid =
+      grid.position_in_cell() * inv_cell + Eigen::Vector2d::Constant(grid.centre_cell());
+  if (++calls_since_field_ >= settings_.reference_every || n_ != grid.cells_per_side()) {
+    calls_since_field_ = 0;
+    n_ = grid.cells_per_side();
+    field_.resize(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_));
+    field_top_ = 0.0f;
+    for (int iy = 0; iy < n_; ++iy)
+      for (int ix = 0; ix < n_; ++ix) {
+        const float l = grid.known(ix, iy) ? std::max(grid.log_odds(ix, iy), 0.0f) : 0.0f;
+        field_[static_cast<std::size_t>(ix) + static_cast<std::size_t>(iy) * n_] = l;
+        field_top_ = std::max(field_top_, l);
+      }
+    field_robot_cells_ = robot_in_grid;
+    field_robot_position_ = robot_position;
+  }
+  const float top = field_top_;
   if (top <= 0.0f) return result;
-  robot_cells_ = grid.position_in_cell() * inv_cell + Eigen::Vector2d::Constant(grid.centre_cell());
+  robot_cells_ = field_robot_cells_ + (robot_position - field_robot_position_) * inv_cell;
 
   // Coarse to fine, each a joint search of turn and shift (the two trade against each other: a
   // search of one at a time settles on a wrong turn that makes up for a shift): a coarse grid

@@ -428,7 +428,8 @@ bool NavRun::advance() {
     if (s.settings.correct_odometry) {
       // Register the frame against the map before it joins it; the correction p' = R p + t
       // about the robot moves the estimated pose (and so this frame's camera) the same way.
-      const mapping::ScanMatch match = s.matcher.match(s.grid, s.classified, grid_from_floor);
+      const mapping::ScanMatch match =
+          s.matcher.match(s.grid, s.classified, grid_from_floor, s.grid_pose.head<2>());
       if (match.accepted) {
         const double g = s.settings.correction_gain;
         const Eigen::Vector2d shift = g * match.shift;

@@ -56,6 +56,13 @@ struct ScanMatchSettings {
   // lost (the map takes the frames in at the wrong heading). 0.03 let the heading drift 5-6
   // degrees in random worlds 4 and 8.
   double min_gain = 0.005;
+  // The map is matched as it was up to this many calls ago (the field is rebuilt from the grid
+  // every reference_every calls; 1: every call), so that a frame taken into the map at a
+  // wrong heading is not at once the reference that the next frames are turned toward. Against
+  // the map of every call the heading ran away in random world 2 (3 to 17 degrees off in 200
+  // frames, the walk ended 0.39 m off the goal) and drifted in world 10 (0.28 m off); against
+  // the map of up to 30 calls (1 s) before, the two ended 0.10 and 0.04 m off.
+  int reference_every = 30;
 };
 
 struct ScanMatch {
@@ -76,8 +83,11 @@ class ScanMatcher {
   // `points` as OccupancyGrid::update takes them (classified, in the floor frame of the camera
   // that saw them), grid_from_floor the same. Obstacle and hole points take part. Throws
   // std::invalid_argument for a non-finite grid_from_floor.
+  // robot_position: the robot's position in the world the grid is aligned with (the same estimate
+  // that moves the grid), which places an older field under today's robot-centred points.
   ScanMatch match(const OccupancyGrid& grid, std::span<const perception::FloorPoint> points,
-                  const Eigen::Isometry2d& grid_from_floor);
+                  const Eigen::Isometry2d& grid_from_floor,
+                  const Eigen::Vector2d& robot_position = Eigen::Vector2d::Zero());
 
   const ScanMatchSettings& settings() const { return settings_; }
 
@@ -94,7 +104,11 @@ class ScanMatcher {
   std::vector<Eigen::Vector2d> cells_;  // the thinned obstacle points, in cell units from the robot
   std::vector<Eigen::Vector2d> floor_cells_;  // the thinned floor points, the same
   double floor_weight_ = 0.0;  // per thinned floor point
-  Eigen::Vector2d robot_cells_ = Eigen::Vector2d::Zero();  // the robot, in grid cell units
+  Eigen::Vector2d robot_cells_ = Eigen::Vector2d::Zero();  // the robot now, in the field's cells
+  Eigen::Vector2d field_robot_cells_ = Eigen::Vector2d::Zero();  // ... when the field was built
+  Eigen::Vector2d field_robot_position_ = Eigen::Vector2d::Zero();  // ... and its position
+  float field_top_ = 0.0f;     // the field's largest value
+  int calls_since_field_ = 0;  // match calls since the field was built
 };
 
 }  // namespace stereowalk::mapping
