@@ -56,8 +56,8 @@ struct ScanMatchSettings {
   // lost (the map takes the frames in at the wrong heading). 0.03 let the heading drift 5-6
   // degrees in random worlds 4 and 8.
   double min_gain = 0.005;
-  // The map is matched as it was up to this many calls ago (the field is rebuilt from the grid
-  // every reference_every calls; 1: every call), so that a frame taken into the map at a
+  // The map is matched as it was up to this many matches ago (the field is rebuilt from the
+  // grid every reference_every calls that had min_points; 1: every call), so that a frame taken into the map at a
   // wrong heading is not at once the reference that the next frames are turned toward. Against
   // the map of every call the heading ran away in random world 2 (3 to 17 degrees off in 200
   // frames, the walk ended 0.39 m off the goal) and drifted in world 10 (0.28 m off); against
