@@ -119,6 +119,43 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
             0.02 + 0.1 * m.walked_length);
 }
 
+// Open floor, the goal 1 m away 50 degrees to the left: the robot turns toward it and walks
+// there without swinging past its bearing. Its joint samples reach the host a frame or two after
+// a step lands; a step chosen from the pose before that turned the robot another 20 degrees past
+// the path, and back, step after step (a weave of +-23 degrees measured in random world 12).
+TEST(NavLoop, TurnsTowardTheGoalWithoutOvershooting) {
+  nav::NavWorld w;
+  w.name = "open_floor";
+  w.world.floor = scene::Carpet{7};
+  w.start = {0.0, 0.0};
+  const double bearing = 50.0 * std::numbers::pi / 180.0;
+  w.goal = {std::cos(bearing), std::sin(bearing)};
+  w.world.boxes.push_back(scene::make_wall({2.0, -2.0}, {2.0, 2.0}, 1.0, 0.1, scene::Speckle{8}));
+  nav::NavSettings s = fast_settings();
+  s.max_steps = 60;
+  nav::NavRun r(w, s);
+  const nav::NavMetrics m = run(r);
+  double most = -1.0, least = 1.0;  // the true heading's swing about the bearing, after the turn
+  bool turned = false;
+  for (const nav::TrajectoryPoint& p : r.trajectory()) {
+    const double off = std::remainder(p.truth.z() - bearing, 2 * std::numbers::pi);
+    turned = turned || off > -0.1;
+    if (turned && (p.truth.head<2>() - w.goal).norm() > 0.15) {  // (the last steps go sideways)
+      most = std::max(most, off);
+      least = std::min(least, off);
+    }
+  }
+  std::cout << "status " << m.status << ", " << m.steps << " steps, walked " << m.walked_length
+            << " m of " << m.shortest_length << ", heading " << least * 180 / std::numbers::pi
+            << " .. " << most * 180 / std::numbers::pi << " degrees about the goal's bearing\n";
+  EXPECT_TRUE(m.reached);
+  EXPECT_TRUE(turned);
+  // The slip (0.5 degree a step) and the path's corrections; past by 15 degrees with the bug.
+  EXPECT_LT(most, 0.1);
+  EXPECT_GT(least, -0.1);
+  EXPECT_LT(m.walked_length, 1.15 * m.shortest_length);
+}
+
 TEST(NavLoop, AWalledInGoalEndsUnreachable) {
   nav::NavWorld w = box_in_the_way();
   w.world.boxes.clear();

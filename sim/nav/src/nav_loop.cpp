@@ -118,6 +118,10 @@ struct NavRun::State {
   int failed_plans = 0;      // consecutive plans that got nowhere
   double searched_turn = 0;  // radians turned in place since the last path to the goal
   double last_turn = 0;      // of the last step queued
+  // Steps queued, and landings the joint samples have shown (each step hands the support to
+  // the other foot): the next step is chosen only from a pose that includes the last one.
+  std::uint64_t steps_queued = 0, landings_seen = 0;
+  kinematics::Foot support_seen = kinematics::Foot::kRight;
   bool gave_up = false;
   int looking_frames = 0;  // at ground the path crosses that was never seen
   double camera_height = 0.45;
@@ -157,6 +161,10 @@ struct NavRun::State {
 
   // Between steps: plan, look, and the next step.
   void decide(std::uint32_t frame);
+  void queue_step(const robot::StepCommand& step) {
+    last_turn = robot->queue_step(step).turn;
+    ++steps_queued;
+  }
 };
 
 void NavRun::State::decide(std::uint32_t frame) {
@@ -245,8 +253,7 @@ void NavRun::State::decide(std::uint32_t frame) {
     } else if (failed_plans >= settings.stand_and_look_frames) {
       robot::StepCommand turn;
       turn.turn = robot_settings.limits.max_turn;
-      robot->queue_step(turn);
-      last_turn = turn.turn;
+      queue_step(turn);
       searched_turn += turn.turn;
     }
     return;
@@ -259,10 +266,7 @@ void NavRun::State::decide(std::uint32_t frame) {
       target = w;
       break;
     }
-  if (const auto step = step_toward(grid_pose, target, last_turn)) {
-    robot->queue_step(*step);
-    last_turn = step->turn;
-  }
+  if (const auto step = step_toward(grid_pose, target, last_turn)) queue_step(*step);
 }
 
 NavRun::NavRun(NavWorld world, NavSettings settings)
@@ -292,6 +296,7 @@ NavRun::NavRun(NavWorld world, NavSettings settings)
   s.odometry = std::make_unique<kinematics::Odometry>(
       s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
   s.grid_pose = s.estimated_stance();
+  s.support_seen = s.odometry->support_foot();
   s.last_truth = stance(s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
   s.metrics.shortest_length = shortest_true_path(s.world, s.settings.body_radius);
   s.metrics.reachable = shortest_true_path(s.world, s.settings.planner.robot_radius) > 0;
@@ -355,6 +360,10 @@ bool NavRun::advance() {
   std::vector<kinematics::SyncedFrame<video::VideoFrame>> pairs;
   for (const kinematics::JointSample& j : s.robot->take_delivered_joints()) {
     s.odometry->update(j);
+    if (s.odometry->support_foot() != s.support_seen) {
+      s.support_seen = s.odometry->support_foot();
+      ++s.landings_seen;
+    }
     s.support_history[j.frame_number] = {s.odometry->world_from_support_foot(),
                                          s.odometry->support_foot()};
     if (auto p = s.sync.push_joints(j)) pairs.push_back(std::move(*p));
@@ -463,7 +472,12 @@ bool NavRun::advance() {
   // still leave it within the world's goal radius.
   const bool reached_estimate =
       to_goal_estimated <= std::min(s.settings.arrival_radius, s.world.goal_radius);
-  if (!s.robot->walking() && !reached_estimate) s.decide(static_cast<std::uint32_t>(m.frames));
+  // The robot stands still when its last step has landed, but its joint samples reach the host
+  // a frame or two later: a step chosen before then would start from the pose before the last
+  // one (which turned the robot 20 degrees past its path and back, step after step).
+  const bool pose_current = s.landings_seen >= s.steps_queued;
+  if (!s.robot->walking() && pose_current && !reached_estimate)
+    s.decide(static_cast<std::uint32_t>(m.frames));
   m.times.planning += ms_since(t);
 
   // ---- The truth: collisions, clearance, the walked path ----
@@ -487,7 +501,7 @@ bool NavRun::advance() {
 
   m.distance_to_goal = (s.world.goal - truth.head<2>()).norm();
   m.estimate_error = (s.grid_pose.head<2>() - truth.head<2>()).norm();
-  if (reached_estimate && !s.robot->walking()) {
+  if (reached_estimate && !s.robot->walking() && pose_current) {
     m.status = "arrived";  // as the host believes: `reached` says whether it is so
     s.finished = true;
   } else if (m.steps >= static_cast<std::uint64_t>(s.settings.max_steps)) {
