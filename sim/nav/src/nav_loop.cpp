@@ -114,6 +114,7 @@ struct NavRun::State {
   planning::Planner planner;
   Eigen::Vector3d grid_pose = Eigen::Vector3d::Zero();  // where the grid is centred (estimate)
   std::vector<Eigen::Vector2d> plan;                    // world, estimated
+  std::vector<Eigen::Vector2d> committed;  // the last plan's cells (world, estimated)
   planning::Gaze gaze;
   int failed_plans = 0;      // consecutive plans that got nowhere
   double searched_turn = 0;  // radians turned in place since the last path to the goal
@@ -182,9 +183,27 @@ void NavRun::State::decide(std::uint32_t frame) {
   };
   for_disc(start, settings.body_radius, [&](int x, int y) { map.at(x, y) = 0.0f; });
   const Eigen::Vector2i goal_cell = map.cell_of(world.goal - grid_pose.head<2>());
-  const planning::PlanResult r = planner.plan(map, start, goal_cell);
+  std::vector<float> potential = planning::potential_field(map, settings.planner);
+  // Commitment to the last plan: every cell off its corridor costs plan_commitment more, so a
+  // new way must be that much cheaper per cell before the robot turns to it.
+  if (settings.plan_commitment > 0 && !committed.empty()) {
+    std::vector<std::uint8_t> on_corridor(potential.size(), 0);
+    for (const Eigen::Vector2d& w : committed)
+      for_disc(map.cell_of(w - grid_pose.head<2>()), settings.commitment_corridor,
+               [&](int x, int y) { on_corridor[map.index(x, y)] = 1; });
+    for (std::size_t i = 0; i < potential.size(); ++i)
+      if (!on_corridor[i]) potential[i] += static_cast<float>(settings.plan_commitment);
+  }
+  const planning::PlanResult r = planner.plan(map, potential, start, goal_cell);
   plan.clear();
   for (const auto& c : r.waypoints) plan.push_back(map.centre_of(c.x(), c.y()) + grid_pose.head<2>());
+  // The corridor of this plan, for the next: its cells and the straight legs the robot walks.
+  committed.clear();
+  for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i)
+    for (const Eigen::Vector2i& c : planning::cells_on_segment(r.waypoints[i], r.waypoints[i + 1]))
+      committed.push_back(map.centre_of(c.x(), c.y()) + grid_pose.head<2>());
+  for (const Eigen::Vector2i& c : r.cells)
+    committed.push_back(map.centre_of(c.x(), c.y()) + grid_pose.head<2>());
   // A goal the map shows blocked or walled off (far cells are noisy, and unknown until seen):
   // the best partial path, toward the cell nearest the goal, still leads on while it gets the
   // robot nearer; only a plan that gets nowhere counts as failed.
@@ -274,6 +293,8 @@ NavRun::NavRun(NavWorld world, NavSettings settings)
   State& s = *s_;
   if (s.settings.max_steps < 1) throw std::invalid_argument("nav: max_steps must be >= 1");
   if (s.settings.supersample < 1) throw std::invalid_argument("nav: supersample must be >= 1");
+  if (!(s.settings.plan_commitment >= 0) || !(s.settings.commitment_corridor >= 0))
+    throw std::invalid_argument("nav: plan_commitment and commitment_corridor must be >= 0");
   if (s.settings.stand_and_look_frames < 0 || !(s.settings.give_up_turn > 0))
     throw std::invalid_argument(
         "nav: stand_and_look_frames must be >= 0 and give_up_turn positive");

@@ -56,6 +56,12 @@ struct NavSettings {
     s.unknown = planning::UnknownCells::kCost;
     return s;
   }();
+  // Each cell off the last plan's corridor (commitment_corridor metres either side of it)
+  // costs this much more in the next plan (in cells of path length): as new cells are seen,
+  // two ways of nearly the same cost would take turns, and the robot turned back and forth
+  // between them before a box.
+  double plan_commitment = 0.3;
+  double commitment_corridor = 0.08;
   perception::FloorSettings floor = [] {
     perception::FloorSettings f;
     // The tails of the engine's disparity error on far floor at supersample 2: with the
