@@ -372,6 +372,59 @@ TEST(Planner, ShortcutsNeverCutThroughHigherPotential) {
   }
 }
 
+// A wall piece across the straight way from start to goal, one cell longer below the line than
+// above: the way above is a little shorter. Committed to a way below (planned while the top was
+// closed), the planner keeps it; once that way is blocked it takes the other.
+TEST(Planner, CommitmentKeepsTheLastWayUntilItIsBlocked) {
+  const planning::PlannerSettings s;
+  planning::Planner planner(s);
+  mapping::GridMap map(50, 31, 0.04, 0.0f);
+  const Eigen::Vector2i start(5, 15), goal(44, 15);
+  for (int y = 10; y <= 19; ++y) map.at(24, y) = map.at(25, y) = 1.0f;
+  const auto lowest = [](const planning::PlanResult& r) {
+    int y = 1000;
+    for (const auto& c : r.cells) y = std::min(y, c.y());
+    return y;
+  };
+  const auto plan_with = [&](const mapping::GridMap& m, const std::vector<Eigen::Vector2i>& path,
+                             double cost) {
+    auto potential = planning::potential_field(m, s);
+    planning::commit_to_path(m, path, 0.08, cost, potential);
+    return planner.plan(m, potential, start, goal);
+  };
+  const planning::PlanResult free_choice = plan_with(map, {}, 0.3);
+  ASSERT_EQ(free_choice.status, planning::PlanStatus::kFound);
+  EXPECT_GE(lowest(free_choice), 15) << "the way above is the shorter";
+
+  mapping::GridMap top_closed = map;
+  for (int y = 19; y < 31; ++y) top_closed.at(24, y) = top_closed.at(25, y) = 1.0f;
+  const planning::PlanResult below = plan_with(top_closed, {}, 0.0);
+  ASSERT_EQ(below.status, planning::PlanStatus::kFound);
+  ASSERT_LT(lowest(below), 10);
+
+  const planning::PlanResult kept = plan_with(map, below.cells, 0.3);
+  ASSERT_EQ(kept.status, planning::PlanStatus::kFound);
+  EXPECT_LT(lowest(kept), 10) << "committed to the way below";
+  EXPECT_GE(lowest(plan_with(map, below.cells, 0.0)), 15) << "no commitment at cost 0";
+
+  mapping::GridMap bottom_closed = map;
+  for (int y = 0; y <= 10; ++y) bottom_closed.at(24, y) = bottom_closed.at(25, y) = 1.0f;
+  const planning::PlanResult changed = plan_with(bottom_closed, below.cells, 0.3);
+  ASSERT_EQ(changed.status, planning::PlanStatus::kFound);
+  EXPECT_GE(lowest(changed), 15) << "the committed way is blocked: the other";
+
+  // Cells of the path off the map mark their neighbours inside it; bad arguments are refused.
+  std::vector<float> potential(map.occupancy.size(), 0.0f);
+  planning::commit_to_path(map, {{-1, 3}}, 0.08, 1.0, potential);
+  EXPECT_EQ(potential[map.index(0, 3)], 0.0f);
+  EXPECT_EQ(potential[map.index(3, 3)], 1.0f);
+  EXPECT_THROW(planning::commit_to_path(map, {}, -0.1, 1.0, potential), std::invalid_argument);
+  EXPECT_THROW(planning::commit_to_path(map, {}, 0.1, std::nan(""), potential),
+               std::invalid_argument);
+  std::vector<float> short_field(3, 0.0f);
+  EXPECT_THROW(planning::commit_to_path(map, {}, 0.1, 1.0, short_field), std::invalid_argument);
+}
+
 TEST(Planner, PotentialFieldFollowsEquationsThreeAndFour) {
   mapping::GridMap map(21, 21, 0.04, 0.0f);
   map.at(10, 10) = 0.6f;  // below the obstacle threshold: its own probability counts

@@ -142,6 +142,25 @@ std::vector<float> potential_field(const mapping::GridMap& map, const PlannerSet
   return u;
 }
 
+void commit_to_path(const mapping::GridMap& map, const std::vector<Eigen::Vector2i>& path,
+                    double corridor, double cost, std::vector<float>& potential) {
+  if (potential.size() != map.occupancy.size())
+    throw std::invalid_argument("commit_to_path: potential has another size than the map");
+  if (!(corridor >= 0) || !std::isfinite(corridor) || !(cost >= 0) || !std::isfinite(cost))
+    throw std::invalid_argument("commit_to_path: corridor and cost must be finite and >= 0");
+  if (path.empty() || cost == 0) return;
+  std::vector<std::uint8_t> near(potential.size(), 0);
+  const int r = static_cast<int>(std::floor(corridor / map.resolution + 1e-9));
+  const double r2 = (corridor / map.resolution) * (corridor / map.resolution) + 1e-9;
+  for (const Eigen::Vector2i& c : path)
+    for (int oy = -r; oy <= r; ++oy)
+      for (int ox = -r; ox <= r; ++ox)
+        if (ox * ox + oy * oy <= r2 && map.contains(c.x() + ox, c.y() + oy))
+          near[map.index(c.x() + ox, c.y() + oy)] = 1;
+  for (std::size_t i = 0; i < potential.size(); ++i)
+    if (!near[i]) potential[i] += static_cast<float>(cost);
+}
+
 std::vector<Eigen::Vector2i> cells_on_segment(const Eigen::Vector2i& a, const Eigen::Vector2i& b) {
   // Supercover traversal between the cell centres: at an exact corner both side cells count.
   std::vector<Eigen::Vector2i> cells{a};

@@ -184,15 +184,12 @@ void NavRun::State::decide(std::uint32_t frame) {
   for_disc(start, settings.body_radius, [&](int x, int y) { map.at(x, y) = 0.0f; });
   const Eigen::Vector2i goal_cell = map.cell_of(world.goal - grid_pose.head<2>());
   std::vector<float> potential = planning::potential_field(map, settings.planner);
-  // Commitment to the last plan: every cell off its corridor costs plan_commitment more, so a
-  // new way must be that much cheaper per cell before the robot turns to it.
-  if (settings.plan_commitment > 0 && !committed.empty()) {
-    std::vector<std::uint8_t> on_corridor(potential.size(), 0);
-    for (const Eigen::Vector2d& w : committed)
-      for_disc(map.cell_of(w - grid_pose.head<2>()), settings.commitment_corridor,
-               [&](int x, int y) { on_corridor[map.index(x, y)] = 1; });
-    for (std::size_t i = 0; i < potential.size(); ++i)
-      if (!on_corridor[i]) potential[i] += static_cast<float>(settings.plan_commitment);
+  // Commitment to the last plan (planning::commit_to_path).
+  {
+    std::vector<Eigen::Vector2i> corridor;
+    for (const Eigen::Vector2d& w : committed) corridor.push_back(map.cell_of(w - grid_pose.head<2>()));
+    planning::commit_to_path(map, corridor, settings.commitment_corridor,
+                             settings.plan_commitment, potential);
   }
   const planning::PlanResult r = planner.plan(map, potential, start, goal_cell);
   plan.clear();

@@ -79,6 +79,17 @@ struct PlanResult {
 // cells count with P = 1, unknown cells as the settings say.
 std::vector<float> potential_field(const mapping::GridMap& map, const PlannerSettings& settings);
 
+// Commitment to a path planned before (beyond the paper): every cell farther than `corridor`
+// metres from each of `path` (cells of `map`; those outside it count for their in-map
+// neighbours) gets `cost` more potential, so that a new way must be cheaper by that much per
+// cell before the plan changes to it. As the robot sees new cells, two ways round an obstacle
+// of nearly the same cost would otherwise take turns, and the robot turn back and forth. Costs
+// only grow, so a heuristic admissible before stays admissible, and blocked cells stay blocked.
+// Throws std::invalid_argument for a potential of another size, a corridor or cost negative or
+// not finite.
+void commit_to_path(const mapping::GridMap& map, const std::vector<Eigen::Vector2i>& path,
+                    double corridor, double cost, std::vector<float>& potential);
+
 // Whether each cell is blocked for the planner (occupancy >= threshold, or unknown with
 // UnknownCells::kBlocked).
 std::vector<std::uint8_t> blocked_cells(const mapping::GridMap& map,
