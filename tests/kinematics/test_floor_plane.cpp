@@ -78,3 +78,50 @@ TEST(FloorPlane, AgreesWithRayCastFloorPoints) {
 }
 
 }  // namespace
+
+namespace {
+
+double bearing_of(const Eigen::Matrix3d& world_from_camera) {
+  const Eigen::Vector3d f = world_from_camera.col(2);
+  return std::atan2(f.y(), f.x());
+}
+
+}  // namespace
+
+// The kinematic camera off by a tilt about a horizontal axis (the joints' calibration errors):
+// its own view bearing is off by up to a few tenths of a degree, the levelled bearing is exact;
+// off by a turn about the vertical, the levelled bearing is off by that turn.
+TEST(FloorPlane, LevelledBearingTakesTiltFromTheFloorAndYawFromTheKinematics) {
+  std::mt19937_64 rng(test_seed(517));
+  std::uniform_real_distribution<double> yaw(-3.0, 3.0), pitch(0.2, 1.0), roll(-0.2, 0.2),
+      err(-0.03, 0.03), axis_angle(-std::numbers::pi, std::numbers::pi);
+  double largest_kinematic_error = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Matrix3d truth =
+        scene::make_head_rig(0.45, pitch(rng), 0.0, 0.0, yaw(rng)).world_from_left.linear() *
+        Eigen::AngleAxisd(roll(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d floor_normal = truth.transpose() * Eigen::Vector3d::UnitZ();
+    const double a = axis_angle(rng);
+    const Eigen::Matrix3d tilt =
+        Eigen::AngleAxisd(err(rng), Eigen::Vector3d(std::cos(a), std::sin(a), 0)).toRotationMatrix();
+    const Eigen::Matrix3d tilted = tilt * truth;
+    largest_kinematic_error =
+        std::max(largest_kinematic_error,
+                 std::abs(std::remainder(bearing_of(tilted) - bearing_of(truth), 2 * std::numbers::pi)));
+    EXPECT_NEAR(std::remainder(levelled_bearing(tilted, floor_normal) - bearing_of(truth),
+                               2 * std::numbers::pi),
+                0.0, 1e-12)
+        << "trial " << trial;
+    const double turn = err(rng);
+    const Eigen::Matrix3d turned =
+        Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilted;
+    EXPECT_NEAR(std::remainder(levelled_bearing(turned, floor_normal) - bearing_of(truth) - turn,
+                               2 * std::numbers::pi),
+                0.0, 1e-12)
+        << "trial " << trial;
+  }
+  EXPECT_GT(largest_kinematic_error, 0.005);  // the kinematic bearing alone is off
+  // A camera whose kinematic up already is the floor's: its own bearing.
+  const Eigen::Matrix3d level = scene::make_head_rig(0.45, 0.5, 0, 0, 0.7).world_from_left.linear();
+  EXPECT_NEAR(levelled_bearing(level, level.transpose() * Eigen::Vector3d::UnitZ()), 0.7, 1e-12);
+}
