@@ -442,11 +442,15 @@ bool NavRun::advance() {
     truth_ms += ms_since(truth_start);
     const auto tm = Clock::now();
     // The floor frame in the grid: at the camera's foot point, along its view direction.
+    // Its bearing: the kinematic camera's, levelled onto the extracted floor
+    // (kinematics::levelled_bearing; level_from_floor off: the kinematic camera's alone).
     const auto floor_in_grid = [&] {
       const Eigen::Vector3d forward = world_from_camera.linear().col(2);
+      const double bearing = s.settings.level_from_floor
+                                 ? kinematics::levelled_bearing(world_from_camera.linear(), e.floor.normal)
+                                 : std::atan2(forward.y(), forward.x());
       Eigen::Isometry2d grid_from_floor = Eigen::Isometry2d::Identity();
-      grid_from_floor.linear() =
-          Eigen::Rotation2Dd(std::atan2(forward.y(), forward.x())).toRotationMatrix();
+      grid_from_floor.linear() = Eigen::Rotation2Dd(bearing).toRotationMatrix();
       grid_from_floor.translation() =
           world_from_camera.translation().head<2>() - s.grid_pose.head<2>();
       return grid_from_floor;

@@ -72,10 +72,15 @@ struct NavSettings {
     return f;
   }();
   // The odometry corrected by registering each frame's obstacle points against the grid
-  // (mapping::ScanMatcher): without it the unseen slip's heading drift left 6 of 19 random walks
-  // 0.22-0.38 m off their goal. A share `correction_gain` of each accepted correction is taken,
-  // so that one frame's noisy match moves the pose only part of the way.
-  bool correct_odometry = true;
+  // (mapping::ScanMatcher), a share `correction_gain` of each accepted correction taken. Off by
+  // default: once a step was chosen from the pose after the last (no weave), odometry alone
+  // ended 0.04-0.19 m from the truth in random worlds 3, 10, 17, 19, 30 (mean 0.11 m), the
+  // registration 0.10-0.35 m (mean 0.22; gain 0.2: 0.19): each accepted match turned the
+  // heading by its noise (+-0.5-1 degree, several a step) against a map the same drift built.
+  bool correct_odometry = false;
+  // The camera's tilt and roll taken from the extracted floor, its yaw from the kinematics,
+  // for the bearing at which a frame is mapped (off: the kinematic camera's alone).
+  bool level_from_floor = true;
   double correction_gain = 0.5;
   mapping::ScanMatchSettings scan_match;
   mapping::OccupancyGridSettings grid = [] {
