@@ -72,15 +72,19 @@ struct NavSettings {
     return f;
   }();
   // The odometry corrected by registering each frame's obstacle points against the grid
-  // (mapping::ScanMatcher), a share `correction_gain` of each accepted correction taken. Off by
-  // default: once a step was chosen from the pose after the last (no weave), odometry alone
-  // ended 0.04-0.19 m from the truth in random worlds 3, 10, 17, 19, 30 (mean 0.11 m), the
-  // registration 0.10-0.35 m (mean 0.22; gain 0.2: 0.19): each accepted match turned the
-  // heading by its noise (+-0.5-1 degree, several a step) against a map the same drift built.
-  bool correct_odometry = false;
+  // (mapping::ScanMatcher), a share `correction_gain` of each accepted correction taken. Over
+  // random worlds 1-30 it reached 28 (the first ten on odometry alone: 8, worlds 4 and 8 missed
+  // at 0.26 and 0.30 m); five of its worst (3, 10, 17, 19, 30) did better on odometry alone
+  // (0.11 m mean estimate error against 0.22), so neither is the better on every world: each
+  // accepted match turns the heading by its own noise (0.5-1 degree) against a map the same
+  // drift built, and holds it where obstacles mapped earlier stay in view.
+  bool correct_odometry = true;
   // The camera's tilt and roll taken from the extracted floor, its yaw from the kinematics,
-  // for the bearing at which a frame is mapped (off: the kinematic camera's alone).
-  bool level_from_floor = true;
+  // for the bearing at which a frame is mapped (kinematics::levelled_bearing; off: the
+  // kinematic camera's alone). Off by default: it takes the 0.6 degree a tilted kinematic
+  // camera starts off by (random world 12) out of the map, but with the registration on it did
+  // no better on the five worlds above (0.10-0.35 m, against 0.17-0.25 m), not measured further.
+  bool level_from_floor = false;
   double correction_gain = 0.5;
   mapping::ScanMatchSettings scan_match;
   mapping::OccupancyGridSettings grid = [] {
