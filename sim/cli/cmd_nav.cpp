@@ -237,8 +237,7 @@ void add_nav_command(CLI::App& app) {
   cmd->add_flag("--json", opts->json, "Print the metrics as one JSON line");
   cmd->add_flag("--odometry-only", opts->odometry_only,
                 "Walk on odometry alone, as the paper does (no correction of the heading by "
-                "registering what the cameras see against the map)"); "
-                 "measured less accurate than odometry alone, see docs/ARCHITECTURE.md)");
+                "registering what the cameras see against the map)");
   cmd->callback([opts] { run_nav(*opts); });
 }
 
