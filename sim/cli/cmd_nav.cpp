@@ -36,7 +36,7 @@ struct NavOptions {
   int video_every = 3;  // camera frames per video frame (10 frames/s: plays in real time)
   std::filesystem::path out;
   bool json = false;
-  bool odometry_only = false;
+  bool scan_match = false;
 };
 
 nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w,
@@ -92,7 +92,7 @@ void run_nav(const NavOptions& o) {
   settings.max_steps = o.max_steps;
   settings.engine = engine;
   settings.supersample = o.supersample;
-  settings.correct_odometry = !o.odometry_only;
+  settings.correct_odometry = o.scan_match;
   nav::NavRun run(world, settings);
 
   io::OutputSet outputs(o.out.empty() ? std::filesystem::path(".") : o.out);
@@ -235,9 +235,9 @@ void add_nav_command(CLI::App& app) {
       ->check(CLI::Range(1, 8));
   cmd->add_option("--out", opts->out, "Write metrics, trajectory, map and snapshots here");
   cmd->add_flag("--json", opts->json, "Print the metrics as one JSON line");
-  cmd->add_flag("--odometry-only", opts->odometry_only,
-                "Walk on odometry alone, as the paper does (no correction of the heading by "
-                "registering what the cameras see against the map)");
+  cmd->add_flag("--scan-match", opts->scan_match,
+                "Correct the heading by registering what the cameras see against the map "
+                "(beyond the paper, which walks on odometry alone)");
   cmd->callback([opts] { run_nav(*opts); });
 }
 

@@ -111,9 +111,8 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   EXPECT_EQ(m.frames_misnumbered, 0u);
   EXPECT_GT(m.frames_processed, m.frames * 9 / 10);  // a few lost to the robot's drops only
   // The trajectory holds every frame; truth and estimate stay close (the slip the joints do not
-  // see: 0.1 m after 1.5 m measured on odometry alone; the registration against the map turns
-  // the heading as the robot passes the box).
-  EXPECT_GT(m.pose_corrections, 0u);
+  // see: 0.1 m after 1.5 m measured on odometry alone).
+  EXPECT_EQ(m.pose_corrections, 0u);  // odometry alone by default
   ASSERT_EQ(r.trajectory().size(), m.frames);
   EXPECT_LT((r.trajectory().back().truth - r.trajectory().back().estimate).head<2>().norm(),
             0.02 + 0.1 * m.walked_length);

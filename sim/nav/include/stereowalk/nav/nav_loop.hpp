@@ -77,8 +77,11 @@ struct NavSettings {
   // at 0.26 and 0.30 m); five of its worst (3, 10, 17, 19, 30) did better on odometry alone
   // (0.11 m mean estimate error against 0.22), so neither is the better on every world: each
   // accepted match turns the heading by its own noise (0.5-1 degree) against a map the same
-  // drift built, and holds it where obstacles mapped earlier stay in view.
-  bool correct_odometry = true;
+  // drift built, and holds it where obstacles mapped earlier stay in view. Off by default:
+  // on robodex (a stage with a rim all round) the walk with it ended unreachable after 48
+  // steps (its map grew false obstacles across the stage); on odometry alone it reached the
+  // goal in 37 steps (0.08 m off, 1.12x the shortest path).
+  bool correct_odometry = false;
   // The camera's tilt and roll taken from the extracted floor, its yaw from the kinematics,
   // for the bearing at which a frame is mapped (kinematics::levelled_bearing; off: the
   // kinematic camera's alone). Off by default: it takes the 0.6 degree a tilted kinematic
