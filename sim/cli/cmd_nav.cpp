@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include <unistd.h>
@@ -37,6 +38,7 @@ struct NavOptions {
   std::filesystem::path out;
   bool json = false;
   bool scan_match = false;
+  bool odometry_only = false;
 };
 
 nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w,
@@ -63,6 +65,9 @@ nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w,
           {"false_obstacle_points", m.false_obstacle_points},
           {"cells_never_seen", m.cells_never_seen},
           {"pose_corrections", m.pose_corrections},
+          {"view_registrations", m.view_registrations},
+          {"view_corrections", m.view_corrections},
+          {"view_yaw_error_rms_deg", m.view_yaw_error_rms * 180 / std::numbers::pi},
           {"estimate_error_m", m.estimate_error},
           {"frames_misnumbered", m.frames_misnumbered},
           {"board",
@@ -93,6 +98,7 @@ void run_nav(const NavOptions& o) {
   settings.engine = engine;
   settings.supersample = o.supersample;
   settings.correct_odometry = o.scan_match;
+  settings.register_views = !o.odometry_only;
   nav::NavRun run(world, settings);
 
   io::OutputSet outputs(o.out.empty() ? std::filesystem::path(".") : o.out);
@@ -238,6 +244,9 @@ void add_nav_command(CLI::App& app) {
   cmd->add_flag("--scan-match", opts->scan_match,
                 "Correct the heading by registering what the cameras see against the map "
                 "(beyond the paper, which walks on odometry alone)");
+  cmd->add_flag("--odometry-only", opts->odometry_only,
+                "Walk on the joints' odometry alone, as the paper: no registration of the views "
+                "before and after each landing");
   cmd->callback([opts] { run_nav(*opts); });
 }
 

@@ -99,8 +99,9 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   const nav::NavMetrics m = run(r);
   std::cout << "status " << m.status << ", " << m.steps << " steps, walked " << m.walked_length
             << " m (shortest " << m.shortest_length << " m), closest " << m.min_clearance
-            << " m, " << m.pose_corrections << " pose corrections, estimate off by "
-            << m.estimate_error << " m\n";
+            << " m, " << m.view_corrections << " of " << m.view_registrations
+            << " landings registered (turn RMS " << m.view_yaw_error_rms * 180 / std::numbers::pi
+            << " deg off the truth), estimate off by " << m.estimate_error << " m\n";
   EXPECT_EQ(m.status, "arrived");
   EXPECT_TRUE(m.reached);
   EXPECT_EQ(m.collisions, 0);
@@ -110,9 +111,15 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   EXPECT_LT(m.walked_length, 1.8 * m.shortest_length);
   EXPECT_EQ(m.frames_misnumbered, 0u);
   EXPECT_GT(m.frames_processed, m.frames * 9 / 10);  // a few lost to the robot's drops only
+  // Each landing's slip is measured from the views before and after it where they see depth
+  // edges. Here only the box's two edges are in view: of 23 landings 10 were registered, 0.52
+  // degree RMS off the truth (0.39 at supersample 2): no better than the slip's own sigma (0.5
+  // degree), against 0.12-0.33 in random worlds 1-6 (tests/perception: 0.10 on rendered scenes).
+  EXPECT_EQ(m.pose_corrections, 0u);  // no registration against the map by default
+  EXPECT_GT(m.view_corrections, m.view_registrations / 4);
+  EXPECT_LT(m.view_yaw_error_rms, 0.7 * std::numbers::pi / 180);
   // The trajectory holds every frame; truth and estimate stay close (the slip the joints do not
   // see: 0.1 m after 1.5 m measured on odometry alone).
-  EXPECT_EQ(m.pose_corrections, 0u);  // odometry alone by default
   ASSERT_EQ(r.trajectory().size(), m.frames);
   EXPECT_LT((r.trajectory().back().truth - r.trajectory().back().estimate).head<2>().norm(),
             0.02 + 0.1 * m.walked_length);

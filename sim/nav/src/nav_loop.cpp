@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -111,6 +112,18 @@ struct NavRun::State {
   // The odometry's correction: the estimated world from odometry's world, a turn about the
   // vertical and a shift on the floor (identity while no registration has moved the pose).
   Eigen::Isometry2d correction = Eigen::Isometry2d::Identity();
+  // A frame of the stance so far, for the registration across the next landing: its
+  // disparity, its camera and support foot in odometry's world (the current correction is
+  // applied when it is used).
+  struct View {
+    Plane<float> disparity;
+    Eigen::Isometry3d odometry_from_camera = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d world_from_support = Eigen::Isometry3d::Identity();  // odometry's
+    kinematics::Foot support = kinematics::Foot::kRight;
+    std::uint16_t frame = 0;
+  };
+  std::deque<View> stance_views;  // the last few of the stance so far, oldest first
+  double view_yaw_error_sq = 0;  // summed over the accepted registrations (truth)
   planning::Planner planner;
   Eigen::Vector3d grid_pose = Eigen::Vector3d::Zero();  // where the grid is centred (estimate)
   std::vector<Eigen::Vector2d> plan;                    // world, estimated
@@ -158,6 +171,15 @@ struct NavRun::State {
     c.linear().topLeftCorner<2, 2>() = correction.linear();
     c.translation().head<2>() = correction.translation();
     return c * world_from_x;
+  }
+
+  // The estimate moved by `d` (world from world, on the floor): the correction takes it, and
+  // the grid, centred on the estimated stance, follows it.
+  void move_estimate(const Eigen::Isometry2d& d) {
+    correction = d * correction;
+    const Eigen::Vector3d pose = estimated_stance();
+    grid.move(pose.x() - grid_pose.x(), pose.y() - grid_pose.y(), wrap(pose.z() - grid_pose.z()));
+    grid_pose = pose;
   }
 
   // Between steps: plan, look, and the next step.
@@ -416,9 +438,76 @@ bool NavRun::advance() {
     if (history == s.support_history.end()) continue;
     const Eigen::Isometry3d foot_from_camera =
         kinematics::foot_from_camera(s.model, p.joints.angles, p.joints.support_foot);
-    Eigen::Isometry3d world_from_camera = s.corrected(history->second.first * foot_from_camera);
+    const Eigen::Isometry3d odometry_from_camera = history->second.first * foot_from_camera;
+    Eigen::Isometry3d world_from_camera = s.corrected(odometry_from_camera);
     geometry::disparity_to_points(p.image.disparity, s.camera, 0, s.points);
     s.edges.apply(s.points, s.kept);
+    if (s.settings.register_views) {
+      Plane<float> disparity = hls::disparity_to_float(p.image.disparity);
+      auto& views = s.stance_views;
+      if (!views.empty() && views.back().support != p.joints.support_foot) {
+        // The first frame after a landing: its slip, from this view and the last few of the
+        // stance before it (their poses relative to each other are the joints', exact but for
+        // the calibration errors; the head pans between them, so together they see more
+        // edges). A's poses (the corrected estimate so far) are taken as right.
+        const Eigen::Vector2d pivot =
+            s.corrected(history->second.first).translation().head<2>();  // the landed foot
+        double yaw = 0, right_yaw = 0, weight = 0;
+        Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+        for (const State::View& a : views) {
+          if (kinematics::frame_difference(p.frame_number, a.frame) >
+              s.settings.view_registration_gap)
+            continue;
+          // Both cameras through the leg that stood before the landing: it still stands on
+          // the floor in the landing frame, and the same joints' calibration errors bias both
+          // views alike (through the landed leg the camera is rolled by a degree or more: the
+          // odometry lays the landed foot flat, as it is, but the other leg's joints disagree).
+          const Eigen::Isometry3d world_from_a = s.corrected(a.odometry_from_camera);
+          const Eigen::Isometry3d world_from_b = s.corrected(
+              a.world_from_support *
+              kinematics::foot_from_camera(s.model, p.joints.angles, a.support));
+          const perception::ViewRegistration r = perception::register_views(
+              a.disparity, world_from_a, disparity, world_from_b, s.camera, pivot,
+              s.settings.view_registration);
+          if (!r.accepted) continue;
+          const double w = r.points;
+          yaw += w * r.yaw;
+          shift += w * r.shift;
+          weight += w;
+          // (The truth's check, as for the obstacle points: the turn that would have made
+          // B's pose relative to A's the true one.)
+          const auto truth_start = Clock::now();
+          const auto truth_a = s.true_camera.find(a.frame);
+          const auto truth_b = s.true_camera.find(p.frame_number);
+          if (truth_a != s.true_camera.end() && truth_b != s.true_camera.end()) {
+            const Eigen::Matrix3d right = (world_from_a * truth_a->second.inverse() *
+                                           truth_b->second * world_from_b.inverse())
+                                              .linear();
+            right_yaw += w * std::atan2(right(1, 0), right(0, 0));
+          }
+          truth_ms += ms_since(truth_start);
+        }
+        ++m.view_registrations;
+        if (weight > 0) {
+          yaw /= weight;
+          shift /= weight;
+          const double error = wrap(yaw - right_yaw / weight);
+          s.view_yaw_error_sq += error * error;
+          Eigen::Isometry2d d = Eigen::Isometry2d::Identity();
+          d.linear() = Eigen::Rotation2Dd(yaw).toRotationMatrix();
+          d.translation() = pivot + shift - d.linear() * pivot;
+          s.move_estimate(d);
+          world_from_camera = s.corrected(odometry_from_camera);
+          ++m.view_corrections;
+          m.view_yaw_error_rms =
+              std::sqrt(s.view_yaw_error_sq / static_cast<double>(m.view_corrections));
+        }
+        views.clear();
+      }
+      views.push_back(State::View{std::move(disparity), odometry_from_camera,
+                                  history->second.first, p.joints.support_foot, p.frame_number});
+      if (views.size() > static_cast<std::size_t>(s.settings.view_references)) views.pop_front();
+    }
     const perception::FloorEstimate e = s.floor.extract(
         s.kept, perception::KinematicPrior{kinematics::floor_in_camera(foot_from_camera)});
     if (e.source == perception::FloorSource::kNone) continue;
@@ -470,10 +559,8 @@ bool NavRun::advance() {
         Eigen::Isometry2d d = Eigen::Isometry2d::Identity();
         d.linear() = r.toRotationMatrix();
         d.translation() = about + shift - r * about;
-        s.correction = d * s.correction;
-        s.grid.move(shift.x(), shift.y(), r.angle());
-        s.grid_pose = s.estimated_stance();
-        world_from_camera = s.corrected(history->second.first * foot_from_camera);
+        s.move_estimate(d);
+        world_from_camera = s.corrected(odometry_from_camera);
         grid_from_floor = floor_in_grid();
         ++m.pose_corrections;
       }

@@ -20,6 +20,7 @@
 #include "stereowalk/nav/nav_world.hpp"
 #include "stereowalk/nav/stereo_head.hpp"
 #include "stereowalk/perception/floor.hpp"
+#include "stereowalk/perception/view_registration.hpp"
 #include "stereowalk/planning/planner.hpp"
 #include "stereowalk/robot/robot.hpp"
 
@@ -82,6 +83,13 @@ struct NavSettings {
   // steps (its map grew false obstacles across the stage); on odometry alone it reached the
   // goal in 37 steps (0.08 m off, 1.12x the shortest path).
   bool correct_odometry = false;
+  // Each landing's slip measured by registering the last frame before it against the first
+  // after it (perception::register_views), when the two are at most view_registration_gap
+  // frames apart; the pose moved by each accepted registration.
+  bool register_views = true;
+  int view_registration_gap = 10;
+  int view_references = 3;  // frames of the stance before a landing registered with the next
+  perception::ViewRegistrationSettings view_registration;
   // The camera's tilt and roll taken from the extracted floor, its yaw from the kinematics,
   // for the bearing at which a frame is mapped (kinematics::levelled_bearing; off: the
   // kinematic camera's alone). Off by default: it takes the 0.6 degree a tilted kinematic
@@ -133,6 +141,12 @@ struct NavMetrics {
   std::uint64_t obstacle_points = 0, false_obstacle_points = 0;
   std::uint64_t cells_never_seen = 0;  // looked at and never seen: marked as no floor
   std::uint64_t pose_corrections = 0;  // frames whose registration against the grid moved the pose
+  // Landings whose views before and after were registered, and those the registration moved
+  // the pose for (the rest saw too little to pin the turn).
+  std::uint64_t view_registrations = 0, view_corrections = 0;
+  // Against the truth: the root mean square of the accepted registrations' turn less the turn
+  // that would have made frame B's pose relative to A's the true one (radians).
+  double view_yaw_error_rms = 0;
   double estimate_error = 0;           // metres between the estimated and true position, at the end
   StageTimes times;
 };
