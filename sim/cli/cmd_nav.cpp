@@ -38,7 +38,7 @@ struct NavOptions {
   std::filesystem::path out;
   bool json = false;
   bool scan_match = false;
-  bool odometry_only = false;
+  bool register_views = false;
 };
 
 nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w,
@@ -98,7 +98,7 @@ void run_nav(const NavOptions& o) {
   settings.engine = engine;
   settings.supersample = o.supersample;
   settings.correct_odometry = o.scan_match;
-  settings.register_views = !o.odometry_only;
+  settings.register_views = o.register_views;
   nav::NavRun run(world, settings);
 
   io::OutputSet outputs(o.out.empty() ? std::filesystem::path(".") : o.out);
@@ -244,9 +244,9 @@ void add_nav_command(CLI::App& app) {
   cmd->add_flag("--scan-match", opts->scan_match,
                 "Correct the heading by registering what the cameras see against the map "
                 "(beyond the paper, which walks on odometry alone)");
-  cmd->add_flag("--odometry-only", opts->odometry_only,
-                "Walk on the joints' odometry alone, as the paper: no registration of the views "
-                "before and after each landing");
+  cmd->add_flag("--register-views", opts->register_views,
+                "Measure each landing's slip by registering the views before and after it "
+                "(beyond the paper, which walks on odometry alone)");
   cmd->callback([opts] { run_nav(*opts); });
 }
 

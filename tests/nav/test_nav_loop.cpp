@@ -95,6 +95,7 @@ TEST(NavWorlds, BuiltInWorldsAreReachableKeepingTheRobotRadius) {
 TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   nav::NavSettings s = fast_settings();
   s.max_steps = 80;
+  s.register_views = true;  // (off by default; its only walk in the tests)
   nav::NavRun r(box_in_the_way(), s);
   const nav::NavMetrics m = run(r);
   std::cout << "status " << m.status << ", " << m.steps << " steps, walked " << m.walked_length
@@ -115,7 +116,7 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   // edges. Here only the box's two edges are in view: of 23 landings 10 were registered, 0.52
   // degree RMS off the truth (0.39 at supersample 2): no better than the slip's own sigma (0.5
   // degree), against 0.12-0.33 in random worlds 1-6 (tests/perception: 0.10 on rendered scenes).
-  EXPECT_EQ(m.pose_corrections, 0u);  // no registration against the map by default
+  EXPECT_EQ(m.pose_corrections, 0u);  // no registration against the map
   EXPECT_GT(m.view_corrections, m.view_registrations / 4);
   EXPECT_LT(m.view_yaw_error_rms, 0.7 * std::numbers::pi / 180);
   // The trajectory holds every frame; truth and estimate stay close (the slip the joints do not

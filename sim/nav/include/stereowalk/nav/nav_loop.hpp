@@ -83,10 +83,14 @@ struct NavSettings {
   // steps (its map grew false obstacles across the stage); on odometry alone it reached the
   // goal in 37 steps (0.08 m off, 1.12x the shortest path).
   bool correct_odometry = false;
-  // Each landing's slip measured by registering the last frame before it against the first
-  // after it (perception::register_views), when the two are at most view_registration_gap
-  // frames apart; the pose moved by each accepted registration.
-  bool register_views = true;
+  // Each landing's slip measured by registering the last view_references frames before it
+  // against the first after it (perception::register_views), those at most
+  // view_registration_gap frames apart; the pose moved by each accepted registration. Off by
+  // default: over random worlds 1-6 it ended nearer the truth (0.079 m against 0.099 m on
+  // odometry alone, none missed against one), but on robodex the walk with it ended
+  // unreachable after 43 steps (false obstacles behind a box closed the stage; the estimate was
+  // 0.03 m off), where odometry alone reached the goal in 37.
+  bool register_views = false;
   int view_registration_gap = 10;
   int view_references = 3;  // frames of the stance before a landing registered with the next
   perception::ViewRegistrationSettings view_registration;
