@@ -12,8 +12,8 @@
 // fraction of it. Registering frame to frame, rather than against the grid, keeps the 4 cm
 // cells and the map's own drift out of it.
 //
-//   const ViewRegistration r = register_views(points_a, world_from_a, disparity_b, world_from_b,
-//                                             camera, pivot, settings);
+//   const ViewRegistration r = register_views(disparity_a, world_from_a, disparity_b,
+//                                             world_from_b, camera, pivot, settings);
 //   if (r.accepted) world_from_b = r.correction() * world_from_b;   // (on the floor, in 3D)
 #pragma once
 
@@ -68,12 +68,11 @@ struct ViewRegistration {
   Eigen::Isometry3d correction() const;
 };
 
-// Frame A's disparity at world_from_a and B's at world_from_b, in pixels (+inf, NaN or <= 0:
-// none), B's as the kinematics estimate it: the correction C (a turn
-// about the vertical through `pivot`, then a shift on the floor; the world's z is up) for
-// which C * world_from_b best explains B, A's pose taken as right. Throws
-// std::invalid_argument when B's disparity is not the camera's size or a setting is not
-// positive (the searched ranges may be 0).
+// Frame A's disparity at world_from_a and B's at world_from_b (as the kinematics estimate it),
+// in pixels (+inf, NaN or <= 0: none): the correction C (a turn about the vertical through
+// `pivot`, then a shift on the floor; the world's z is up) for which C * world_from_b best
+// explains B, A's pose taken as right. Throws std::invalid_argument when either disparity is
+// not the camera's size or a setting is not positive (the searched ranges may be 0).
 ViewRegistration register_views(const Plane<float>& disparity_a,
                                 const Eigen::Isometry3d& world_from_a,
                                 const Plane<float>& disparity_b,
