@@ -89,7 +89,8 @@ struct NavSettings {
   // default: over random worlds 1-6 it ended nearer the truth (0.079 m against 0.099 m on
   // odometry alone, none missed against one), but on robodex the walk with it ended
   // unreachable after 43 steps (false obstacles behind a box closed the stage; the estimate was
-  // 0.03 m off), where odometry alone reached the goal in 37.
+  // 0.03 m off), where odometry alone reached the goal in 37. (Robodex's seeds 2 and 3 failed
+  // once each way, odometry alone on seed 2: the stage's false obstacles look like the cause.)
   bool register_views = false;
   int view_registration_gap = 10;
   int view_references = 3;  // frames of the stance before a landing registered with the next
