@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -90,6 +91,19 @@ TEST(NavWorlds, BuiltInWorldsAreReachableKeepingTheRobotRadius) {
     EXPECT_TRUE(r.metrics().reachable) << name;
     EXPECT_GT(r.metrics().shortest_length, 0.0) << name;
   }
+}
+
+// Settings that could not work are refused before the board is built.
+TEST(NavLoop, RefusesSettingsThatCannotWork) {
+  nav::NavSettings s;
+  s.view_references = 0;
+  EXPECT_THROW((nav::NavRun{box_in_the_way(), s}), std::invalid_argument);
+  s = {};
+  s.view_registration_gap = 0;
+  EXPECT_THROW((nav::NavRun{box_in_the_way(), s}), std::invalid_argument);
+  s = {};
+  s.max_steps = 0;
+  EXPECT_THROW((nav::NavRun{box_in_the_way(), s}), std::invalid_argument);
 }
 
 TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {

@@ -66,6 +66,15 @@ double shortest_true_path(const NavWorld& w, double radius) {
   return r.status == planning::PlanStatus::kFound ? r.waypoint_length : 0.0;
 }
 
+// The world turned by `yaw` about `pivot`, then shifted: X -> R (X - pivot) + pivot + shift.
+Eigen::Isometry2d turn_about(const Eigen::Vector2d& pivot, double yaw,
+                             const Eigen::Vector2d& shift) {
+  Eigen::Isometry2d d = Eigen::Isometry2d::Identity();
+  d.linear() = Eigen::Rotation2Dd(yaw).toRotationMatrix();
+  d.translation() = pivot + shift - d.linear() * pivot;
+  return d;
+}
+
 }  // namespace
 
 std::optional<robot::StepCommand> step_toward(const Eigen::Vector3d& pose,
@@ -314,6 +323,8 @@ NavRun::NavRun(NavWorld world, NavSettings settings)
   if (s.settings.supersample < 1) throw std::invalid_argument("nav: supersample must be >= 1");
   if (!(s.settings.plan_commitment >= 0) || !(s.settings.commitment_corridor >= 0))
     throw std::invalid_argument("nav: plan_commitment and commitment_corridor must be >= 0");
+  if (s.settings.view_references < 1 || s.settings.view_registration_gap < 1)
+    throw std::invalid_argument("nav: view_references and view_registration_gap must be >= 1");
   if (s.settings.stand_and_look_frames < 0 || !(s.settings.give_up_turn > 0))
     throw std::invalid_argument(
         "nav: stand_and_look_frames must be >= 0 and give_up_turn positive");
@@ -493,10 +504,7 @@ bool NavRun::advance() {
           shift /= weight;
           const double error = wrap(yaw - right_yaw / weight);
           s.view_yaw_error_sq += error * error;
-          Eigen::Isometry2d d = Eigen::Isometry2d::Identity();
-          d.linear() = Eigen::Rotation2Dd(yaw).toRotationMatrix();
-          d.translation() = pivot + shift - d.linear() * pivot;
-          s.move_estimate(d);
+          s.move_estimate(turn_about(pivot, yaw, shift));
           world_from_camera = s.corrected(odometry_from_camera);
           ++m.view_corrections;
           m.view_yaw_error_rms =
@@ -552,14 +560,7 @@ bool NavRun::advance() {
           s.matcher.match(s.grid, s.classified, grid_from_floor, s.grid_pose.head<2>());
       if (match.accepted) {
         const double g = s.settings.correction_gain;
-        const Eigen::Vector2d shift = g * match.shift;
-        const Eigen::Rotation2Dd r(g * match.yaw);
-        // In world terms: p -> grid_pose + R (p - grid_pose) + t.
-        const Eigen::Vector2d about = s.grid_pose.head<2>();
-        Eigen::Isometry2d d = Eigen::Isometry2d::Identity();
-        d.linear() = r.toRotationMatrix();
-        d.translation() = about + shift - r * about;
-        s.move_estimate(d);
+        s.move_estimate(turn_about(s.grid_pose.head<2>(), g * match.yaw, g * match.shift));
         world_from_camera = s.corrected(odometry_from_camera);
         grid_from_floor = floor_in_grid();
         ++m.pose_corrections;
