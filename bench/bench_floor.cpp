@@ -1,5 +1,5 @@
 // Time per 352x288 frame of the host's floor stage on the default scene (matched by the engine
-// model): disparity to points, the edge-band filter, the randomized Hough transform (with and
+// model): disparity to points, the speckle and edge-band filters, the randomized Hough transform (with and
 // without the least-squares refinement), classification, all of it together; beside PCL's
 // RANSAC plane segmentation on the same points where PCL is installed.
 // Run: build/release/bench/bench_floor
@@ -9,6 +9,7 @@
 #include "stereowalk/hls/stereo_model.hpp"
 #include "stereowalk/perception/edge_filter.hpp"
 #include "stereowalk/perception/floor.hpp"
+#include "stereowalk/perception/speckle_filter.hpp"
 #include "stereowalk/scene/renderer.hpp"
 #include "stereowalk/scene/scenes.hpp"
 
@@ -105,16 +106,30 @@ void BM_EdgeFilter(benchmark::State& state) {
 }
 BENCHMARK(BM_EdgeFilter)->Unit(benchmark::kMillisecond);
 
-// What the host does per frame from the decoded disparity: points, edge bands, floor, classes.
+void BM_SpeckleFilter(benchmark::State& state) {
+  const Frame& f = frame();
+  perception::SpeckleFilter speckles(f.camera);
+  std::vector<geometry::CameraPoint> kept;
+  for (auto _ : state) {
+    speckles.apply(f.points, kept);
+    benchmark::DoNotOptimize(kept.data());
+  }
+}
+BENCHMARK(BM_SpeckleFilter)->Unit(benchmark::kMillisecond);
+
+// What the host does per frame from the decoded disparity: points, speckles, edge bands,
+// floor, classes (as the nav loop does).
 void BM_FloorStage(benchmark::State& state) {
   const Frame& f = frame();
   perception::FloorExtractor extractor(f.camera);
+  perception::SpeckleFilter speckles(f.camera);
   perception::EdgeFilter edges(f.camera);
-  std::vector<geometry::CameraPoint> all, points;
+  std::vector<geometry::CameraPoint> all, unspeckled, points;
   std::vector<perception::FloorPoint> classified;
   for (auto _ : state) {
     geometry::disparity_to_points(f.disparity, f.camera, 0, all);
-    edges.apply(all, points);
+    speckles.apply(all, unspeckled);
+    edges.apply(unspeckled, points);
     const auto e = extractor.extract(points, prior());
     extractor.classify(points, e.floor, classified);
     benchmark::DoNotOptimize(classified.data());

@@ -20,6 +20,7 @@
 #include "stereowalk/io/ply.hpp"
 #include "stereowalk/perception/edge_filter.hpp"
 #include "stereowalk/perception/floor.hpp"
+#include "stereowalk/perception/speckle_filter.hpp"
 
 namespace stereowalk::cli {
 
@@ -29,6 +30,7 @@ struct FloorOptions {
   std::filesystem::path disparity, reliability, camera, ply;
   int min_reliability = 0;
   int refine = 2;
+  int speckle_region = perception::SpeckleFilterSettings{}.min_region;
   int edge_radius = perception::EdgeFilterSettings{}.radius;
   std::uint64_t seed = 1;
   bool json = false;
@@ -76,12 +78,18 @@ void run_floor(const FloorOptions& o) {
       disparity, reliability ? &*reliability : nullptr, camera,
       static_cast<std::uint8_t>(o.min_reliability));
 
+  // As the nav loop does: speckles, then the edge bands.
   using Clock = std::chrono::steady_clock;
+  const auto t_speckle = Clock::now();
+  perception::SpeckleFilterSettings speckle;
+  speckle.min_region = o.speckle_region;
+  const std::vector<geometry::CameraPoint> unspeckled =
+      o.speckle_region > 0 ? perception::drop_speckles(all_points, camera, speckle) : all_points;
   const auto t_edge = Clock::now();
   perception::EdgeFilterSettings edge;
   edge.radius = o.edge_radius;
   const std::vector<geometry::CameraPoint> points =
-      o.edge_radius > 0 ? perception::drop_edge_bands(all_points, camera, edge) : all_points;
+      o.edge_radius > 0 ? perception::drop_edge_bands(unspeckled, camera, edge) : unspeckled;
   const auto t0 = Clock::now();
   const perception::FloorEstimate estimate = extractor.extract(points, prior);
   const auto t1 = Clock::now();
@@ -113,7 +121,9 @@ void run_floor(const FloorOptions& o) {
   if (o.json) {
     nlohmann::json j = {{"source", perception::floor_source_name(estimate.source)},
                         {"points", points.size()},
-                        {"edge_band_points", all_points.size() - points.size()},
+                        {"speckle_points", all_points.size() - unspeckled.size()},
+                        {"edge_band_points", unspeckled.size() - points.size()},
+                        {"speckle_filter_ms", ms(t_edge - t_speckle)},
                         {"edge_filter_ms", ms(t0 - t_edge)},
                         {"inlier_fraction", estimate.inlier_fraction},
                         {"extract_ms", ms(t1 - t0)},
@@ -135,10 +145,11 @@ void run_floor(const FloorOptions& o) {
     j["layers"] = layers;
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("floor: %s from %zu points (%zu more dropped along depth edges)%s%s\n",
+    std::printf("floor: %s from %zu points (%zu more dropped as speckles, %zu along depth "
+                "edges)%s%s\n",
                 perception::floor_source_name(estimate.source), points.size(),
-                all_points.size() - points.size(), estimate.note.empty() ? "" : ": ",
-                estimate.note.c_str());
+                all_points.size() - unspeckled.size(), unspeckled.size() - points.size(),
+                estimate.note.empty() ? "" : ": ", estimate.note.c_str());
     if (found) {
       std::printf("  plane (camera frame): normal (%.4f, %.4f, %.4f), distance %.4f m\n", n.x(),
                   n.y(), n.z(), estimate.floor.distance);
@@ -153,8 +164,9 @@ void run_floor(const FloorOptions& o) {
                   l.points, l.samples, l.votes, l.peak_votes,
                   l.stopped ? "stopped" : "sample budget");
     }
-    std::printf("  time: edge filter %.2f ms, extraction %.2f ms, classification %.2f ms\n",
-                ms(t0 - t_edge), ms(t1 - t0), ms(t2 - t1));
+    std::printf("  time: speckle filter %.2f ms, edge filter %.2f ms, extraction %.2f ms, "
+                "classification %.2f ms\n",
+                ms(t_edge - t_speckle), ms(t0 - t_edge), ms(t1 - t0), ms(t2 - t1));
     if (!o.ply.empty())
       std::printf("  wrote %s: %zu points (floor grey, obstacle red, hole blue, overhead "
                   "yellow; floor frame)\n",
@@ -183,6 +195,10 @@ void add_floor_command(CLI::App& app) {
   cmd->add_option("--refine", opts->refine,
                   "Least-squares passes after the Hough peak (0 = the paper's weighted mean)")
       ->check(CLI::Range(0, 10));
+  cmd->add_option("--speckle-region", opts->speckle_region,
+                  "Drop the points of regions of like disparity smaller than this (pixels): "
+                  "patches of wrong peaks (0 = keep all)")
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--edge-radius", opts->edge_radius,
                   "Drop points this close (pixels) to a depth edge's far side: foreground "
                   "fattening (0 = keep all)")
