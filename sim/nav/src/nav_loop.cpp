@@ -18,6 +18,7 @@
 #include "stereowalk/kinematics/planar_pose.hpp"
 #include "stereowalk/perception/edge_filter.hpp"
 #include "stereowalk/perception/floor.hpp"
+#include "stereowalk/perception/speckle_filter.hpp"
 #include "stereowalk/planning/head_motion.hpp"
 #include "stereowalk/robot/robot.hpp"
 #include "stereowalk/scene/renderer.hpp"
@@ -115,6 +116,7 @@ struct NavRun::State {
   std::map<std::uint16_t, video::VideoFrame> rendered;  // decoded, waiting for delivery
   std::map<std::uint16_t, Eigen::Isometry3d> true_camera;  // world_from_camera per frame (truth)
   perception::FloorExtractor floor;
+  perception::SpeckleFilter speckles;
   perception::EdgeFilter edges;
   mapping::OccupancyGrid grid;
   mapping::ScanMatcher matcher;
@@ -154,7 +156,7 @@ struct NavRun::State {
   bool finished = false;
   Plane<std::uint8_t> left;
   Plane<float> disparity;
-  std::vector<geometry::CameraPoint> points, kept;
+  std::vector<geometry::CameraPoint> points, unspeckled, kept;  // a frame's, as filtered
   std::vector<perception::FloorPoint> classified;
 
   State(NavWorld w, NavSettings s)
@@ -162,6 +164,7 @@ struct NavRun::State {
         settings(s),
         camera(scene::stereo_camera(scene::CameraRig{}, 0.45, std::numbers::pi / 6)),
         floor(camera, settings.floor),
+        speckles(camera, settings.speckles),
         edges(camera),
         grid(settings.grid),
         matcher(settings.scan_match),
@@ -452,7 +455,8 @@ bool NavRun::advance() {
     const Eigen::Isometry3d odometry_from_camera = history->second.first * foot_from_camera;
     Eigen::Isometry3d world_from_camera = s.corrected(odometry_from_camera);
     geometry::disparity_to_points(p.image.disparity, s.camera, 0, s.points);
-    s.edges.apply(s.points, s.kept);
+    s.speckles.apply(s.points, s.unspeckled);
+    s.edges.apply(s.unspeckled, s.kept);
     if (s.settings.register_views) {
       Plane<float> disparity = hls::disparity_to_float(p.image.disparity);
       auto& views = s.stance_views;

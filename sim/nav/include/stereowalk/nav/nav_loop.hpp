@@ -20,6 +20,7 @@
 #include "stereowalk/nav/nav_world.hpp"
 #include "stereowalk/nav/stereo_head.hpp"
 #include "stereowalk/perception/floor.hpp"
+#include "stereowalk/perception/speckle_filter.hpp"
 #include "stereowalk/perception/view_registration.hpp"
 #include "stereowalk/planning/planner.hpp"
 #include "stereowalk/robot/robot.hpp"
@@ -63,6 +64,10 @@ struct NavSettings {
   // between them before a box.
   double plan_commitment = 0.3;
   double commitment_corridor = 0.08;
+  // Each frame's points leave out speckles (small patches of wrong peaks: on robodex's
+  // wood-grained box they put false obstacles behind it, where no later view clears them;
+  // min_region 1 keeps them); then the edge bands of foreground fattening.
+  perception::SpeckleFilterSettings speckles;
   perception::FloorSettings floor = [] {
     perception::FloorSettings f;
     // The tails of the engine's disparity error on far floor at supersample 2: with the
