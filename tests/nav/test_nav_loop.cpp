@@ -194,12 +194,19 @@ TEST(NavLoop, AWalledInGoalEndsUnreachable) {
             << " frames\n";
   EXPECT_EQ(m.status, "unreachable");
   EXPECT_FALSE(m.reached);
-  // It searched before giving up: stood and looked, then turned in place all around.
-  double turned = 0.0;
-  for (std::size_t i = 1; i < r.trajectory().size(); ++i)
+  // It searched before giving up: stood and looked, then turned in place all around. The
+  // largest turn one way over any stretch of the walk (the walk to the pen may have turned the
+  // other way before the search).
+  double turned = 0.0, least = 0.0, most = 0.0, widest = 0.0;
+  for (std::size_t i = 1; i < r.trajectory().size(); ++i) {
     turned += std::remainder(r.trajectory()[i].estimate.z() - r.trajectory()[i - 1].estimate.z(),
                              2 * std::numbers::pi);
-  EXPECT_GT(std::abs(turned), 0.9 * s.give_up_turn);
+    least = std::min(least, turned);
+    most = std::max(most, turned);
+    widest = std::max({widest, turned - least, most - turned});
+  }
+  std::cout << "turned " << widest << " rad one way\n";
+  EXPECT_GT(widest, 0.9 * s.give_up_turn);
   EXPECT_EQ(m.collisions, 0);
   EXPECT_EQ(m.shortest_length, 0.0);  // the truth agrees: no path
 }

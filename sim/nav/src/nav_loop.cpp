@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "stereowalk/geometry/stereo_camera.hpp"
@@ -141,7 +142,11 @@ struct NavRun::State {
   std::vector<Eigen::Vector2d> committed;  // the last plan's cells (world, estimated)
   planning::Gaze gaze;
   int failed_plans = 0;      // consecutive plans that got nowhere
-  double searched_turn = 0;  // radians turned in place since the last path to the goal
+  // Radians turned in place since the last path to the goal, as the estimate has it (with the
+  // views registered, each turn's slip taken off: the robot truly turns all around), and the
+  // estimated heading when that was last added up (none while not searching).
+  double searched_turn = 0;
+  std::optional<double> search_heading;
   double last_turn = 0;      // of the last step queued
   // Steps queued, and landings the joint samples have shown (each step hands the support to
   // the other foot): the next step is chosen only from a pose that includes the last one.
@@ -247,6 +252,7 @@ void NavRun::State::decide(std::uint32_t frame) {
   // A partial path that leads nearer may end where the last one began (around a pen with
   // the goal inside, for ever): only a whole path ends the search.
   if (found) searched_turn = 0;
+  if (progress) search_heading.reset();
 
   // Ground the path is about to cross that was never seen: the robot looks before it steps.
   // A cell it looked at for a while and still never saw floor in (a plain, texture-less
@@ -298,13 +304,17 @@ void NavRun::State::decide(std::uint32_t frame) {
 
   if (!progress) {
     // No way: stand and look (the map may change), then turn in place to see all around.
+    if (search_heading) {
+      searched_turn += wrap(grid_pose.z() - *search_heading);
+      search_heading = grid_pose.z();
+    }
     if (searched_turn >= settings.give_up_turn) {
       gave_up = true;  // turned all around, and still no way
     } else if (failed_plans >= settings.stand_and_look_frames) {
       robot::StepCommand turn;
       turn.turn = robot_settings.limits.max_turn;
       queue_step(turn);
-      searched_turn += turn.turn;
+      if (!search_heading) search_heading = grid_pose.z();
     }
     return;
   }
