@@ -38,7 +38,7 @@ struct NavOptions {
   std::filesystem::path out;
   bool json = false;
   bool scan_match = false;
-  bool register_views = false;
+  bool odometry_only = false;
 };
 
 nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w,
@@ -98,7 +98,7 @@ void run_nav(const NavOptions& o) {
   settings.engine = engine;
   settings.supersample = o.supersample;
   settings.correct_odometry = o.scan_match;
-  settings.register_views = o.register_views;
+  settings.register_views = !o.odometry_only && !o.scan_match;
   nav::NavRun run(world, settings);
 
   io::OutputSet outputs(o.out.empty() ? std::filesystem::path(".") : o.out);
@@ -241,12 +241,14 @@ void add_nav_command(CLI::App& app) {
       ->check(CLI::Range(1, 8));
   cmd->add_option("--out", opts->out, "Write metrics, trajectory, map and snapshots here");
   cmd->add_flag("--json", opts->json, "Print the metrics as one JSON line");
+  CLI::Option* odometry_only = cmd->add_flag(
+      "--odometry-only", opts->odometry_only,
+      "Walk on odometry alone, as the paper does (by default each landing's slip is measured "
+      "by registering the views before and after it)");
   cmd->add_flag("--scan-match", opts->scan_match,
-                "Correct the heading by registering what the cameras see against the map "
-                "(beyond the paper, which walks on odometry alone)");
-  cmd->add_flag("--register-views", opts->register_views,
-                "Measure each landing's slip by registering the views before and after it "
-                "(beyond the paper, which walks on odometry alone)");
+                "Correct the heading by registering what the cameras see against the map, "
+                "instead of the views across each landing (beyond the paper)")
+      ->excludes(odometry_only);
   cmd->callback([opts] { run_nav(*opts); });
 }
 

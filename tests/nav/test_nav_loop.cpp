@@ -109,7 +109,6 @@ TEST(NavLoop, RefusesSettingsThatCannotWork) {
 TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   nav::NavSettings s = fast_settings();
   s.max_steps = 80;
-  s.register_views = true;  // (off by default; its only walk in the tests)
   nav::NavRun r(box_in_the_way(), s);
   const nav::NavMetrics m = run(r);
   std::cout << "status " << m.status << ", " << m.steps << " steps, walked " << m.walked_length
@@ -127,8 +126,8 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
   EXPECT_EQ(m.frames_misnumbered, 0u);
   EXPECT_GT(m.frames_processed, m.frames * 9 / 10);  // a few lost to the robot's drops only
   // Each landing's slip is measured from the views before and after it where they see depth
-  // edges. Here only the box's two edges are in view: of 23 landings 10 were registered, 0.52
-  // degree RMS off the truth (0.39 at supersample 2): no better than the slip's own sigma (0.5
+  // edges (the default). Here only the box's two edges are in view: of 23 landings 8 were
+  // registered, 0.40 degree RMS off the truth: hardly better than the slip's own sigma (0.5
   // degree), against 0.12-0.33 in random worlds 1-6 (tests/perception: 0.10 on rendered scenes).
   EXPECT_EQ(m.pose_corrections, 0u);  // no registration against the map
   EXPECT_GT(m.view_corrections, m.view_registrations / 4);

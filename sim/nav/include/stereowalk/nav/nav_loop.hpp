@@ -90,13 +90,13 @@ struct NavSettings {
   bool correct_odometry = false;
   // Each landing's slip measured by registering the last view_references frames before it
   // against the first after it (perception::register_views), those at most
-  // view_registration_gap frames apart; the pose moved by each accepted registration. Off by
+  // view_registration_gap frames apart; the pose moved by each accepted registration. On by
   // default: over random worlds 1-6 it ended nearer the truth (0.079 m against 0.099 m on
-  // odometry alone, none missed against one), but on robodex the walk with it ended
-  // unreachable after 43 steps (false obstacles behind a box closed the stage; the estimate was
-  // 0.03 m off), where odometry alone reached the goal in 37. (Robodex's seeds 2 and 3 failed
-  // once each way, odometry alone on seed 2: the stage's false obstacles look like the cause.)
-  bool register_views = false;
+  // odometry alone, none missed against one). Robodex, once its false obstacles behind the
+  // wood-grained box were mended (the speckle filter above), is reached either way on seeds
+  // 1-3 (0.012-0.034 m off with it, 0.027-0.041 m on odometry alone). Off: odometry alone, as
+  // the paper walks.
+  bool register_views = true;
   int view_registration_gap = 10;
   int view_references = 3;  // frames of the stance before a landing registered with the next
   perception::ViewRegistrationSettings view_registration;
