@@ -1,7 +1,8 @@
 // Time per 352x288 frame of the host's floor stage on the default scene (matched by the engine
 // model): disparity to points, the speckle and edge-band filters, the randomized Hough transform (with and
 // without the least-squares refinement), classification, all of it together; beside PCL's
-// RANSAC plane segmentation on the same points where PCL is installed.
+// RANSAC plane segmentation on the same points where PCL is installed. And one registration of
+// two views across a landing (the nav loop runs three at the first frame after each landing).
 // Run: build/release/bench/bench_floor
 #include <benchmark/benchmark.h>
 
@@ -10,6 +11,7 @@
 #include "stereowalk/perception/edge_filter.hpp"
 #include "stereowalk/perception/floor.hpp"
 #include "stereowalk/perception/speckle_filter.hpp"
+#include "stereowalk/perception/view_registration.hpp"
 #include "stereowalk/scene/renderer.hpp"
 #include "stereowalk/scene/scenes.hpp"
 
@@ -136,6 +138,43 @@ void BM_FloorStage(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FloorStage)->Unit(benchmark::kMillisecond);
+
+// A random scene seen before and after a step: 5 cm on, the head panned 2 degrees, the robot
+// slipped 0.5 degree about its foot.
+void BM_RegisterViews(benchmark::State& state) {
+  struct Views {
+    geometry::StereoCamera camera;
+    stereowalk::Plane<float> a, b;
+    scene::CameraRig rig_a, rig_b;
+  };
+  static const Views v = [] {
+    Views r;
+    const scene::World world = scene::make_random_scene(3);
+    r.rig_a = scene::make_head_rig(0.45, std::numbers::pi / 6, 0, 0, 0);
+    r.rig_b = scene::make_head_rig(0.45, std::numbers::pi / 6, 0.05, 0, 0.035);
+    scene::CameraRig slipped = r.rig_b;
+    slipped.world_from_left = Eigen::Isometry3d(Eigen::AngleAxisd(0.0087, Eigen::Vector3d::UnitZ())) *
+                              r.rig_b.world_from_left;
+    const auto disparity = [&](const scene::CameraRig& rig) {
+      const auto pair = scene::render(world, rig, {}, 1);
+      return stereowalk::hls::disparity_to_float(stereowalk::hls::compute_disparity(
+          pair.left, pair.right, stereowalk::hls::EngineParams::defaults()));
+    };
+    r.a = disparity(r.rig_a);
+    r.b = disparity(slipped);
+    r.camera = scene::stereo_camera(r.rig_a, 0.45, std::numbers::pi / 6);
+    return r;
+  }();
+  perception::ViewRegistration r;
+  for (auto _ : state) {
+    r = perception::register_views(v.a, v.rig_a.world_from_left, v.b, v.rig_b.world_from_left,
+                                   v.camera, Eigen::Vector2d::Zero());
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["points"] = r.points;
+  state.counters["accepted"] = r.accepted;
+}
+BENCHMARK(BM_RegisterViews)->Unit(benchmark::kMillisecond);
 
 #ifdef STEREOWALK_HAS_PCL
 void BM_PclRansacPlane(benchmark::State& state) {

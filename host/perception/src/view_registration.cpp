@@ -76,14 +76,24 @@ ViewRegistration one_way(const Plane<float>& disparity_a, const Eigen::Isometry3
   const double umax = camera.image_width - 1.0, vmax = camera.image_height - 1.0;
   const double fb = camera.fx * camera.baseline;
   const float tau = s.truncation;
-  const auto evaluate = [&](double yaw, const Eigen::Vector2d& shift) {
+  // The mean truncated residual at a turn and shift. Given a bound (a search's best so far),
+  // it stops as soon as the sum shows the cost will exceed it (the terms are >= 0), and returns
+  // infinity then: the search picks the same best, and most candidates far from it cost a
+  // fraction of the points. (The margin keeps the rounding of the mean out of the choice.)
+  const auto evaluate = [&](double yaw, const Eigen::Vector2d& shift,
+                            double bound = std::numeric_limits<double>::infinity()) {
     const Eigen::Isometry3d b_from_a =
         (correction_of(yaw, shift, pivot) * world_from_b).inverse() * world_from_a;
     const Eigen::Matrix3d r = b_from_a.linear();
     const Eigen::Vector3d t = b_from_a.translation();
+    const double stop = bound * static_cast<double>(a.size()) * (1 + 1e-9);
     Evaluation e;
     double sum = 0;
     for (const Eigen::Vector3d& p : a) {
+      if (sum > stop) {
+        e.cost = std::numeric_limits<double>::infinity();
+        return e;
+      }
       const Eigen::Vector3d q = r * p + t;
       if (q.z() < 0.05) {
         sum += tau;
@@ -113,7 +123,7 @@ ViewRegistration one_way(const Plane<float>& disparity_a, const Eigen::Isometry3
     const double centre = best_yaw;
     for (int i = -steps_either_side; i <= steps_either_side; ++i) {
       const double yaw = std::clamp(centre + i * step, -s.max_yaw, s.max_yaw);
-      const double c = evaluate(yaw, best_shift).cost;
+      const double c = evaluate(yaw, best_shift, best_cost).cost;
       if (c < best_cost) best_cost = c, best_yaw = yaw;
     }
   };
@@ -123,7 +133,7 @@ ViewRegistration one_way(const Plane<float>& disparity_a, const Eigen::Isometry3
       for (int ix = -steps_either_side; ix <= steps_either_side; ++ix) {
         const Eigen::Vector2d shift =
             (centre + step * Eigen::Vector2d(ix, iy)).cwiseMax(-s.max_shift).cwiseMin(s.max_shift);
-        const double c = evaluate(best_yaw, shift).cost;
+        const double c = evaluate(best_yaw, shift, best_cost).cost;
         if (c < best_cost) best_cost = c, best_shift = shift;
       }
   };
@@ -139,7 +149,7 @@ ViewRegistration one_way(const Plane<float>& disparity_a, const Eigen::Isometry3
         for (int ix = -shifts; ix <= shifts; ++ix) {
           const double yaw = i * s.coarse_yaw_step;
           const Eigen::Vector2d shift = coarse_shift * Eigen::Vector2d(ix, iy);
-          const double c = evaluate(yaw, shift).cost;
+          const double c = evaluate(yaw, shift, best_cost).cost;
           if (c < best_cost) best_cost = c, best_yaw = yaw, best_shift = shift;
         }
   }
