@@ -18,4 +18,5 @@ target_compile_definitions(test_nav PRIVATE STEREOWALK_SOURCE_DIR="${CMAKE_SOURC
 if(STEREOWALK_RTL)
   target_compile_definitions(test_nav PRIVATE STEREOWALK_TEST_RTL=1)
 endif()
-gtest_discover_tests(test_nav TEST_PREFIX nav. DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The walks take 20-50 s each: started first (COST, as rtl.lint), they overlap the short tests.
+gtest_discover_tests(test_nav TEST_PREFIX nav. DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST 40)

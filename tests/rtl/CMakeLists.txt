@@ -40,6 +40,9 @@ target_compile_definitions(test_pixel_finish PRIVATE
 
 # Verilator -Wall and Yosys synthesis over rtl/, on this build's generated include and table.
 add_test(NAME rtl.lint COMMAND ${PROJECT_SOURCE_DIR}/scripts/lint.sh ${STEREOWALK_HW_TABLES_DIR})
+# COST: ctest -j starts the costliest tests first (a clean clone has no timings of its own):
+# the 80 s of lint then overlap the many short tests instead of trailing them.
+set_tests_properties(rtl.lint PROPERTIES COST 80)
 
 # The datapath (camera input and core) against compute_disparity, at a small frame size for
 # speed, with all 64 units and with 16 (four passes per pixel).
