@@ -1,8 +1,9 @@
 // Time per 352x288 frame of the host's floor stage on the default scene (matched by the engine
-// model): disparity to points, the speckle and edge-band filters, the randomized Hough transform (with and
-// without the least-squares refinement), classification, all of it together; beside PCL's
-// RANSAC plane segmentation on the same points where PCL is installed. And one registration of
-// two views across a landing (the nav loop runs three at the first frame after each landing).
+// model): disparity to points, the speckle and edge-band filters, the randomized Hough
+// transform (with and without the least-squares refinement), classification, all of it
+// together; beside PCL's RANSAC plane segmentation on the same points where PCL is installed.
+// And one registration of two views across a landing (the nav loop runs three at the first
+// frame after each landing).
 // Run: build/release/bench/bench_floor
 #include <benchmark/benchmark.h>
 
@@ -153,8 +154,9 @@ void BM_RegisterViews(benchmark::State& state) {
     r.rig_a = scene::make_head_rig(0.45, std::numbers::pi / 6, 0, 0, 0);
     r.rig_b = scene::make_head_rig(0.45, std::numbers::pi / 6, 0.05, 0, 0.035);
     scene::CameraRig slipped = r.rig_b;
-    slipped.world_from_left = Eigen::Isometry3d(Eigen::AngleAxisd(0.0087, Eigen::Vector3d::UnitZ())) *
-                              r.rig_b.world_from_left;
+    slipped.world_from_left =
+        Eigen::Isometry3d(Eigen::AngleAxisd(0.0087, Eigen::Vector3d::UnitZ())) *
+        r.rig_b.world_from_left;
     const auto disparity = [&](const scene::CameraRig& rig) {
       const auto pair = scene::render(world, rig, {}, 1);
       return stereowalk::hls::disparity_to_float(stereowalk::hls::compute_disparity(

@@ -43,7 +43,9 @@ struct NavOptions {
 
 nlohmann::json metrics_json(const nav::NavMetrics& m, const nav::NavWorld& w,
                             const nav::StereoHead::Stats& head, nav::Engine engine) {
-  const auto per_frame = [&](double total) { return m.frames ? total / static_cast<double>(m.frames) : 0.0; };
+  const auto per_frame = [&](double total) {
+    return m.frames ? total / static_cast<double>(m.frames) : 0.0;
+  };
   return {{"world", w.name},
           {"engine", nav::engine_name(engine)},
           {"status", m.status},
@@ -144,7 +146,8 @@ void run_nav(const NavOptions& o) {
     if (progress) {
       // A bar of the steps allowed, and where the walk is.
       const int width = 30;
-      const int filled = static_cast<int>(width * std::min<double>(1.0, static_cast<double>(m.steps) / o.max_steps));
+      const int filled = static_cast<int>(
+          width * std::min<double>(1.0, static_cast<double>(m.steps) / o.max_steps));
       std::fprintf(stderr, "\rnav [%.*s%*s] step %4llu/%d, frame %5llu, %.2f m to the goal  ",
                    filled, "##############################", width - filled, "",
                    static_cast<unsigned long long>(m.steps), o.max_steps,
@@ -214,8 +217,10 @@ void run_nav(const NavOptions& o) {
                 world.name.c_str(), m.status.c_str(), static_cast<unsigned long long>(m.steps),
                 static_cast<unsigned long long>(m.frames), m.distance_to_goal, m.collisions,
                 m.min_clearance, m.walked_length, m.shortest_length);
-    if (!o.out.empty()) std::printf("  wrote metrics.json, trajectory.csv, map.yaml + map.pgm, "
-                                    "map.png, world.png, run.avi, snapshots/ to %s\n", o.out.string().c_str());
+    if (!o.out.empty())
+      std::printf("  wrote metrics.json, trajectory.csv, map.yaml + map.pgm, map.png, world.png, "
+                  "run.avi, snapshots/ to %s\n",
+                  o.out.string().c_str());
   }
   if (!m.reached) throw CLI::RuntimeError(1);
 }

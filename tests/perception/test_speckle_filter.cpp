@@ -164,9 +164,10 @@ double clearance(const scene::World& world, const Eigen::Vector2d& p) {
 // Robodex's tall box: wood grain on its faces (whose rings repeat every 3 cm, a few pixels at
 // a metre), seen from random places 0.6-1.3 m before it, rendered and classified (against the
 // true floor) as the nav loop does. What the map would take for an obstacle that is none: a
-// point within its 2 m range classified obstacle or hole more than 5 cm from every box. As in the nav loop the edge filter
-// follows (it takes the fattened edges, which belong to a surface's region); with the speckles
-// dropped first, about half of the false obstacle points it leaves go (measured 36-50%
+// point within its 2 m range classified obstacle or hole more than 5 cm from every box. As in
+// the nav loop the edge filter follows (it takes the fattened edges, which belong to a
+// surface's region); with the speckles dropped first, about half of the false obstacle points
+// it leaves go (measured 36-50%
 // left over seeds 1-4 and the default).
 TEST(SpeckleFilter, DropsMostFalseObstaclesOnWoodGrain) {
   const std::uint64_t seed = stereowalk::test::test_seed(20261221);

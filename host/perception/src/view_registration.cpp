@@ -199,8 +199,9 @@ ViewRegistration register_views(const Plane<float>& disparity_a,
                                   (d == &disparity_a ? "A" : "B") +
                                   "'s disparity is not the camera's size");
   if (!(s.max_yaw >= 0) || !(s.max_shift >= 0) || !(s.coarse_yaw_step > 0) ||
-      !(s.fine_yaw_step > 0) || !(s.fine_shift_step > 0) || !(s.coarse_shift_step > 0) || !(s.truncation > 0) ||
-      s.max_points < 1 || !(s.peak_probe > 0) || !(s.edge_jump > 0) || s.edge_reach < 1)
+      !(s.fine_yaw_step > 0) || !(s.fine_shift_step > 0) || !(s.coarse_shift_step > 0) ||
+      !(s.truncation > 0) || s.max_points < 1 || !(s.peak_probe > 0) || !(s.edge_jump > 0) ||
+      s.edge_reach < 1)
     throw std::invalid_argument(
         "register_views: steps, truncation, max_points and peak_probe must be positive, "
         "the searched ranges >= 0");

@@ -226,13 +226,15 @@ void NavRun::State::decide(std::uint32_t frame) {
   // Commitment to the last plan (planning::commit_to_path).
   {
     std::vector<Eigen::Vector2i> corridor;
-    for (const Eigen::Vector2d& w : committed) corridor.push_back(map.cell_of(w - grid_pose.head<2>()));
+    for (const Eigen::Vector2d& w : committed)
+      corridor.push_back(map.cell_of(w - grid_pose.head<2>()));
     planning::commit_to_path(map, corridor, settings.commitment_corridor,
                              settings.plan_commitment, potential);
   }
   const planning::PlanResult r = planner.plan(map, potential, start, goal_cell);
   plan.clear();
-  for (const auto& c : r.waypoints) plan.push_back(map.centre_of(c.x(), c.y()) + grid_pose.head<2>());
+  for (const auto& c : r.waypoints)
+    plan.push_back(map.centre_of(c.x(), c.y()) + grid_pose.head<2>());
   // The corridor of this plan, for the next: its cells and the straight legs the robot walks.
   committed.clear();
   for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i)
@@ -286,10 +288,10 @@ void NavRun::State::decide(std::uint32_t frame) {
       looking_frames = 0;
     }
     // Look at the nearest of them.
-    const auto nearest = *std::min_element(unseen.begin(), unseen.end(),
-                                           [&](const Eigen::Vector2i& a, const Eigen::Vector2i& b) {
-                                             return (a - start).squaredNorm() < (b - start).squaredNorm();
-                                           });
+    const auto nearest = *std::min_element(
+        unseen.begin(), unseen.end(), [&](const Eigen::Vector2i& a, const Eigen::Vector2i& b) {
+          return (a - start).squaredNorm() < (b - start).squaredNorm();
+        });
     const Eigen::Vector2d d = map.centre_of(nearest.x(), nearest.y());
     gaze.pan = wrap(std::atan2(d.y(), d.x()) - grid_pose.z());
     gaze.tilt = std::atan2(camera_height, std::max(d.norm(), 0.05));
@@ -557,9 +559,10 @@ bool NavRun::advance() {
     // (kinematics::levelled_bearing; level_from_floor off: the kinematic camera's alone).
     const auto floor_in_grid = [&] {
       const Eigen::Vector3d forward = world_from_camera.linear().col(2);
-      const double bearing = s.settings.level_from_floor
-                                 ? kinematics::levelled_bearing(world_from_camera.linear(), e.floor.normal)
-                                 : std::atan2(forward.y(), forward.x());
+      const double bearing =
+          s.settings.level_from_floor
+              ? kinematics::levelled_bearing(world_from_camera.linear(), e.floor.normal)
+              : std::atan2(forward.y(), forward.x());
       Eigen::Isometry2d grid_from_floor = Eigen::Isometry2d::Identity();
       grid_from_floor.linear() = Eigen::Rotation2Dd(bearing).toRotationMatrix();
       grid_from_floor.translation() =
