@@ -1,6 +1,7 @@
 #include "stereowalk/perception/view_registration.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -115,16 +116,27 @@ ViewRegistration one_way(const Plane<float>& disparity_a, const Eigen::Isometry3
   };
 
   // The best on a coarse grid of turns and shifts, then the turn and the shift by turns on fine
-  // steps around it.
+  // steps around it. A candidate met before (the fine searches overlap, and clamping at the
+  // range's edge repeats one) is not evaluated again: it cost no less than the best then, and
+  // the best only falls, so it cannot win now.
   double best_yaw = 0;
   Eigen::Vector2d best_shift = Eigen::Vector2d::Zero();
   double best_cost = evaluate(0, best_shift).cost;
+  std::vector<std::array<double, 3>> met{{0.0, 0.0, 0.0}};
+  const auto improves = [&](double yaw, const Eigen::Vector2d& shift) {
+    const std::array<double, 3> key{yaw, shift.x(), shift.y()};
+    if (std::find(met.begin(), met.end(), key) != met.end()) return false;
+    met.push_back(key);
+    const double c = evaluate(yaw, shift, best_cost).cost;
+    if (!(c < best_cost)) return false;
+    best_cost = c;
+    return true;
+  };
   const auto search_yaw = [&](double step, int steps_either_side) {
     const double centre = best_yaw;
     for (int i = -steps_either_side; i <= steps_either_side; ++i) {
       const double yaw = std::clamp(centre + i * step, -s.max_yaw, s.max_yaw);
-      const double c = evaluate(yaw, best_shift, best_cost).cost;
-      if (c < best_cost) best_cost = c, best_yaw = yaw;
+      if (improves(yaw, best_shift)) best_yaw = yaw;
     }
   };
   const auto search_shift = [&](double step, int steps_either_side) {
@@ -133,8 +145,7 @@ ViewRegistration one_way(const Plane<float>& disparity_a, const Eigen::Isometry3
       for (int ix = -steps_either_side; ix <= steps_either_side; ++ix) {
         const Eigen::Vector2d shift =
             (centre + step * Eigen::Vector2d(ix, iy)).cwiseMax(-s.max_shift).cwiseMin(s.max_shift);
-        const double c = evaluate(best_yaw, shift, best_cost).cost;
-        if (c < best_cost) best_cost = c, best_shift = shift;
+        if (improves(best_yaw, shift)) best_shift = shift;
       }
   };
   const double coarse_shift = s.coarse_shift_step;
@@ -149,8 +160,7 @@ ViewRegistration one_way(const Plane<float>& disparity_a, const Eigen::Isometry3
         for (int ix = -shifts; ix <= shifts; ++ix) {
           const double yaw = i * s.coarse_yaw_step;
           const Eigen::Vector2d shift = coarse_shift * Eigen::Vector2d(ix, iy);
-          const double c = evaluate(yaw, shift, best_cost).cost;
-          if (c < best_cost) best_cost = c, best_yaw = yaw, best_shift = shift;
+          if (improves(yaw, shift)) best_yaw = yaw, best_shift = shift;
         }
   }
   const int fine_yaw = static_cast<int>(std::ceil(s.coarse_yaw_step / s.fine_yaw_step));
