@@ -23,3 +23,7 @@ target_link_libraries(bench_grid PRIVATE stereowalk_mapping benchmark::benchmark
 add_executable(bench_plan bench_plan.cpp)
 target_link_libraries(bench_plan PRIVATE stereowalk_planning benchmark::benchmark
   stereowalk_warnings)
+
+# The host's BT.656 decoder on one frame: spans against a byte at a time.
+add_executable(bench_video bench_video.cpp)
+target_link_libraries(bench_video PRIVATE stereowalk_video benchmark::benchmark stereowalk_warnings)

@@ -302,6 +302,40 @@ TEST(Bt656RoundTrip, AnyChunking) {
   for (std::size_t i = 0; i < sent.size(); ++i) expect_same_frame(got[i], expected_frame(sent[i]));
 }
 
+// push(span) decodes runs of pixel words at once; pushed a byte at a time the same stream goes
+// through the checks of every byte. Damaged streams (bytes flipped, inserted, deleted, in
+// every mode) give the same frames, counters and reasons either way.
+TEST(Bt656RoundTrip, SpansDecodeAsBytesDo) {
+  std::mt19937_64 rng(stereowalk::test::test_seed(31));
+  for (int i = 0; i < 300; ++i) {
+    Bytes stream;
+    for (int k = 0; k < 3; ++k) {
+      Bytes f = encode_frame(random_frame(rng, static_cast<std::uint8_t>(rng() % 3), 19, 7, 5));
+      const std::size_t pos = rng() % f.size();
+      switch (rng() % 4) {
+        case 0: f[pos] = static_cast<std::uint8_t>(f[pos] ^ (1u << (rng() % 8))); break;
+        case 1: f.insert(f.begin() + static_cast<long>(pos), static_cast<std::uint8_t>(rng())); break;
+        case 2: f.erase(f.begin() + static_cast<long>(pos)); break;
+        default: break;  // intact
+      }
+      stream = concat(stream, f);
+    }
+    Bt656Decoder by_span, by_byte;
+    by_span.push(stream);
+    for (const std::uint8_t b : stream) by_byte.push(b);
+    ASSERT_EQ(by_span.frames_decoded(), by_byte.frames_decoded()) << "stream " << i;
+    EXPECT_EQ(by_span.frames_rejected(), by_byte.frames_rejected()) << "stream " << i;
+    EXPECT_EQ(by_span.bytes_skipped(), by_byte.bytes_skipped()) << "stream " << i;
+    EXPECT_EQ(by_span.last_rejection(), by_byte.last_rejection()) << "stream " << i;
+    EXPECT_EQ(by_span.in_frame(), by_byte.in_frame()) << "stream " << i;
+    while (auto a = by_span.next_frame()) {
+      const auto b = by_byte.next_frame();
+      ASSERT_TRUE(b.has_value()) << "stream " << i;
+      expect_same_frame(*a, *b);
+    }
+  }
+}
+
 TEST(Bt656RoundTrip, FullFieldRanges) {
   // Every disparity16, reliability and flags value, and header fields at their extremes.
   FrameHeader h;

@@ -202,7 +202,38 @@ Bt656Decoder::Bt656Decoder(DecoderLimits limits) : limits_(limits) {
 }
 
 void Bt656Decoder::push(std::span<const std::uint8_t> bytes) {
-  for (std::uint8_t b : bytes) push(b);
+  std::size_t i = 0;
+  while (i < bytes.size()) {
+    // A run of whole pixel words inside an active line (modes 0 and 2) whose samples are all
+    // payload, Y1's low bits clear: decoded a word at a time, with the state frame_byte would
+    // leave (payload is never 00 or FF, so no timing reference starts in it). The line's last
+    // word, and anything else, goes through frame_byte, which checks and reports.
+    if (state_ == State::kFrame && line_ > 0 && frame_.header.mode != kModeLuma &&
+        trs_prefix_ == 0 && offset_ >= kLinePixelBegin &&
+        (offset_ - kLinePixelBegin) % 4 == 0) {
+      const std::size_t line_end =
+          kLinePixelBegin + 4 * static_cast<std::size_t>(frame_.header.width);
+      const int y = line_ - 1;
+      while (i + 4 <= bytes.size() && offset_ + 4 < line_end) {
+        const std::uint8_t b0 = bytes[i], b1 = bytes[i + 1], b2 = bytes[i + 2], b3 = bytes[i + 3];
+        if (!is_payload(b0) || !is_payload(b1) || !is_payload(b2) || !is_payload(b3) ||
+            ((b3 - kPayloadMin) & 7) != 0)
+          break;
+        const int x = static_cast<int>((offset_ - kLinePixelBegin) / 4);
+        const unsigned cb = b0 - kPayloadMin, y0 = b1 - kPayloadMin, cr = b2 - kPayloadMin,
+                       y1 = b3 - kPayloadMin;
+        frame_.disparity.disparity16.at(x, y) = static_cast<std::uint16_t>(y0 << 3 | cr >> 4);
+        frame_.disparity.reliability.at(x, y) = static_cast<std::uint8_t>((cr & 15) << 4 | y1 >> 3);
+        frame_.disparity.flags.at(x, y) = static_cast<std::uint8_t>(cb);
+        word_ = {b0, b1, b2, b3};
+        offset_ += 4;
+        i += 4;
+      }
+      if (i >= bytes.size()) break;
+    }
+    push(bytes[i]);
+    ++i;
+  }
 }
 
 void Bt656Decoder::push(std::uint8_t b) {
