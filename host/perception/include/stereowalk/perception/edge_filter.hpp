@@ -37,7 +37,7 @@ class EdgeFilter {
   geometry::StereoCamera camera_;
   EdgeFilterSettings settings_;
   int stride_;                  // of disparity_: the image with a border of `radius` pixels
-  std::vector<float> disparity_;  // 0 where there is no point
+  std::vector<float> disparity_;  // infinity where there is no point
 };
 
 // One-off form of EdgeFilter::apply.
