@@ -219,13 +219,8 @@ void Bt656Decoder::push(std::span<const std::uint8_t> bytes) {
         if (!is_payload(b0) || !is_payload(b1) || !is_payload(b2) || !is_payload(b3) ||
             ((b3 - kPayloadMin) & 7) != 0)
           break;
-        const int x = static_cast<int>((offset_ - kLinePixelBegin) / 4);
-        const unsigned cb = b0 - kPayloadMin, y0 = b1 - kPayloadMin, cr = b2 - kPayloadMin,
-                       y1 = b3 - kPayloadMin;
-        frame_.disparity.disparity16.at(x, y) = static_cast<std::uint16_t>(y0 << 3 | cr >> 4);
-        frame_.disparity.reliability.at(x, y) = static_cast<std::uint8_t>((cr & 15) << 4 | y1 >> 3);
-        frame_.disparity.flags.at(x, y) = static_cast<std::uint8_t>(cb);
         word_ = {b0, b1, b2, b3};
+        store_pixel(static_cast<int>((offset_ - kLinePixelBegin) / 4), y, word_);
         offset_ += 4;
         i += 4;
       }
@@ -368,6 +363,14 @@ std::string Bt656Decoder::where() const {
          " of " + std::to_string(frame_.header.width);
 }
 
+void Bt656Decoder::store_pixel(int x, int y, const std::array<std::uint8_t, 4>& word) {
+  const unsigned cb = word[0] - kPayloadMin, y0 = word[1] - kPayloadMin,
+                 cr = word[2] - kPayloadMin, y1 = word[3] - kPayloadMin;
+  frame_.disparity.disparity16.at(x, y) = static_cast<std::uint16_t>(y0 << 3 | cr >> 4);
+  frame_.disparity.reliability.at(x, y) = static_cast<std::uint8_t>((cr & 15) << 4 | y1 >> 3);
+  frame_.disparity.flags.at(x, y) = static_cast<std::uint8_t>(cb);
+}
+
 void Bt656Decoder::frame_byte(std::uint8_t b, bool is_xy) {
   enum class Verdict { kOk, kBad, kFf };
   std::string reason;
@@ -483,11 +486,7 @@ void Bt656Decoder::frame_byte(std::uint8_t b, bool is_xy) {
       if (mode == kModeLuma) {
         frame_.luma.at(x, y) = word_[1];
       } else {
-        const unsigned cb = word_[0] - kPayloadMin, y0 = word_[1] - kPayloadMin,
-                       cr = word_[2] - kPayloadMin, y1 = word_[3] - kPayloadMin;
-        frame_.disparity.disparity16.at(x, y) = static_cast<std::uint16_t>(y0 << 3 | cr >> 4);
-        frame_.disparity.reliability.at(x, y) = static_cast<std::uint8_t>((cr & 15) << 4 | y1 >> 3);
-        frame_.disparity.flags.at(x, y) = static_cast<std::uint8_t>(cb);
+        store_pixel(x, y, word_);
       }
     }
   }

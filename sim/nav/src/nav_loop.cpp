@@ -142,9 +142,10 @@ struct NavRun::State {
   std::vector<Eigen::Vector2d> committed;  // the last plan's cells (world, estimated)
   planning::Gaze gaze;
   int failed_plans = 0;      // consecutive plans that got nowhere
-  // Radians turned in place since the last path to the goal, as the estimate has it (with the
-  // views registered, each turn's slip taken off: the robot truly turns all around), and the
-  // estimated heading when that was last added up (none while not searching).
+  // Radians turned in place since the last path to the goal, as the estimate has it (not the
+  // sum of the turns commanded: a walled-in walk whose commands summed to 6.3 rad had turned
+  // its heading 5.4 rad one way), and the estimated heading when that was last added up (none
+  // while not searching).
   double searched_turn = 0;
   std::optional<double> search_heading;
   double last_turn = 0;      // of the last step queued

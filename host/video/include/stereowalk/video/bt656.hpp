@@ -145,6 +145,8 @@ class Bt656Decoder {
 
   void hunt(std::uint8_t byte, bool is_xy);
   void frame_byte(std::uint8_t byte, bool is_xy);
+  // Pixel (x, y) of a mode-0/2 frame from its word's four samples (Cb Y0 Cr Y1), checked before.
+  void store_pixel(int x, int y, const std::array<std::uint8_t, 4>& word);
   void start_frame();
   void reject(std::string reason);
   void finish_pending(bool trs_followed);
