@@ -139,4 +139,44 @@ constexpr std::uint8_t ambiguity_reliability(std::int32_t margin) {
   return static_cast<std::uint8_t>(std::min(margin >> kAmbiguityReliabilityShift, 255));
 }
 
+// ---- Rectification (stage 0, in front of the matcher) -------------------------------------------
+// Each camera's source coordinate per output pixel comes from a coarse grid of nodes every
+// 2^kRectGridShift pixels (node (gx, gy) is output pixel (gx * 16, gy * 16); the last column and
+// row of nodes lie at or beyond the image edge), each an int16 source coordinate in 1/64 px,
+// interpolated bilinearly; the pixel is then sampled bilinearly from the raw image.
+inline constexpr int kRectGridShift = 4;
+inline constexpr int kRectGridStep = 1 << kRectGridShift;  // 16 px between nodes
+inline constexpr int kRectCoordFracBits = 6;               // source coordinates in 1/64 px
+inline constexpr std::int32_t kRectCoordOne = 1 << kRectCoordFracBits;
+inline constexpr int kRectDefaultBandRows = 16;            // line buffers per camera (synthesis)
+
+// Nodes across an image of `size` pixels: one every 16 px from 0, through the first at or past
+// the last pixel (352 -> 23, 288 -> 19).
+constexpr int rect_grid_nodes(int size) { return (size + kRectGridStep - 1) / kRectGridStep + 1; }
+
+// Source coordinate (1/64 px) of an output pixel at offset (fx, fy) in 0..15 from node n00 of
+// its cell; n10 is the node to the right, n01 below, n11 diagonal. The interpolation is exact
+// (the sum is the coordinate times 256, < 2^25 in magnitude) and rounded half up once:
+//   (((16 - fy) * ((16 - fx) * n00 + fx * n10) + fy * ((16 - fx) * n01 + fx * n11)) + 128) >> 8
+constexpr std::int32_t rect_source(std::int16_t n00, std::int16_t n10, std::int16_t n01,
+                                   std::int16_t n11, int fx, int fy) {
+  const std::int32_t top = (kRectGridStep - fx) * std::int32_t{n00} + fx * std::int32_t{n10};
+  const std::int32_t bottom = (kRectGridStep - fx) * std::int32_t{n01} + fx * std::int32_t{n11};
+  const std::int32_t sum = (kRectGridStep - fy) * top + fy * bottom;
+  return (sum + (1 << (2 * kRectGridShift - 1))) >> (2 * kRectGridShift);
+}
+
+// Bilinear sample at fraction (wx, wy) in 0..63 of the 2x2 pixels p00 (top left), p10 (right),
+// p01 (below), p11, rounded half up: at most 255 (64 * 64 * 255 + 2048 < 256 * 4096).
+//   ((64 - wy) * ((64 - wx) * p00 + wx * p10) + wy * ((64 - wx) * p01 + wx * p11) + 2048) >> 12
+constexpr std::uint8_t rect_sample(std::uint8_t p00, std::uint8_t p10, std::uint8_t p01,
+                                   std::uint8_t p11, int wx, int wy) {
+  const std::uint32_t ux = static_cast<std::uint32_t>(wx), uy = static_cast<std::uint32_t>(wy);
+  const std::uint32_t top = (kRectCoordOne - ux) * p00 + ux * p10;
+  const std::uint32_t bottom = (kRectCoordOne - ux) * p01 + ux * p11;
+  const std::uint32_t sum = (kRectCoordOne - uy) * top + uy * bottom;
+  return static_cast<std::uint8_t>((sum + (1u << (2 * kRectCoordFracBits - 1))) >>
+                                   (2 * kRectCoordFracBits));
+}
+
 }  // namespace stereowalk::hls
