@@ -27,10 +27,12 @@ StereoRectifyMap StereoRectifyMap::identity(int width, int height) {
 }
 
 std::optional<std::string> check_grid(const RectifyGrid& grid, int width, int height) {
-  // Identity coordinates must fit int16 in 1/64 px: images up to 511 px.
-  if (width < 2 || height < 2 || width > 511 || height > 511)
+  // The map RAM has 32 nodes a row (widths up to 496 px); heights up to 496 keep every
+  // identity coordinate inside int16 in 1/64 px.
+  constexpr int kMaxSize = (kRectMapRowNodes - 1) * kRectGridStep;
+  if (width < 2 || height < 2 || width > kMaxSize || height > kMaxSize)
     return "image size " + std::to_string(width) + "x" + std::to_string(height) +
-           " outside 2..511";
+           " outside 2.." + std::to_string(kMaxSize);
   if (grid.columns != rect_grid_nodes(width) || grid.rows != rect_grid_nodes(height))
     return "grid of " + std::to_string(grid.columns) + "x" + std::to_string(grid.rows) +
            " nodes, a " + std::to_string(width) + "x" + std::to_string(height) + " image needs " +

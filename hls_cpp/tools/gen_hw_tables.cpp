@@ -81,6 +81,14 @@ std::string fixed_point_vh() {
   integer("STEREO_NORM_SHIFT", kNormShift, "normalized_score shift = exponent + this");
   integer("STEREO_TEXTURE_REL_SHIFT", hls::kTextureReliabilityShift, "texture reliability");
   integer("STEREO_AMBIGUITY_REL_SHIFT", hls::kAmbiguityReliabilityShift, "ambiguity reliability");
+  integer("STEREO_RECT_GRID_SHIFT", hls::kRectGridShift, "rectifier: a grid node every 2^this px");
+  integer("STEREO_RECT_COORD_FRAC_BITS", hls::kRectCoordFracBits,
+          "rectifier: int16 source coordinates in 2^-this px");
+  integer("STEREO_RECT_MAP_NODE_BYTES", hls::kRectMapNodeBytes,
+          "map RAM: bytes per node (left sx, sy, right sx, sy; int16 LE)");
+  integer("STEREO_RECT_MAP_ROW_NODES", hls::kRectMapRowNodes, "map RAM: node address stride a row");
+  integer("STEREO_RECT_DEFAULT_BAND_ROWS", hls::kRectDefaultBandRows,
+          "rectifier: line buffers per camera");
   o << "// output flags (hls::Flag)\n";
   flag("STEREO_FLAG_VALID", hls::kFlagValid);
   flag("STEREO_FLAG_LOW_TEXTURE", hls::kFlagLowTexture);

@@ -154,6 +154,15 @@ inline constexpr int kRectDefaultBandRows = 16;            // line buffers per c
 // the last pixel (352 -> 23, 288 -> 19).
 constexpr int rect_grid_nodes(int size) { return (size + kRectGridStep - 1) / kRectGridStep + 1; }
 
+// The map RAM as the microcontroller writes it (byte addresses): node (gx, gy) at
+// (gy * 32 + gx) * 8, its bytes left sx, left sy, right sx, right sy, each int16 little endian.
+// 32 nodes per row (a power of two, so the address splits into fields): widths up to 496 px.
+inline constexpr int kRectMapNodeBytes = 8;
+inline constexpr int kRectMapRowNodes = 32;
+constexpr int rect_map_address(int gx, int gy) {
+  return (gy * kRectMapRowNodes + gx) * kRectMapNodeBytes;
+}
+
 // Source coordinate (1/64 px) of an output pixel at offset (fx, fy) in 0..15 from node n00 of
 // its cell; n10 is the node to the right, n01 below, n11 diagonal. The interpolation is exact
 // (the sum is the coordinate times 256, < 2^25 in magnitude) and rounded half up once:
