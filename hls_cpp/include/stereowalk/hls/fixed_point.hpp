@@ -148,7 +148,9 @@ inline constexpr int kRectGridShift = 4;
 inline constexpr int kRectGridStep = 1 << kRectGridShift;  // 16 px between nodes
 inline constexpr int kRectCoordFracBits = 6;               // source coordinates in 1/64 px
 inline constexpr std::int32_t kRectCoordOne = 1 << kRectCoordFracBits;
-inline constexpr int kRectDefaultBandRows = 16;            // line buffers per camera (synthesis)
+// Line buffers per camera (synthesis parameter): +-15 rows, what a lens of k1 = -0.03 needs at
+// the corners of a 352x288 image rectified without invalid pixels (about 11).
+inline constexpr int kRectDefaultBandRows = 32;
 
 // Nodes across an image of `size` pixels: one every 16 px from 0, through the first at or past
 // the last pixel (352 -> 23, 288 -> 19).

@@ -1,0 +1,6 @@
+# The rectification map for the FPGA: OpenCV's full maps (calib3d's initUndistortRectifyMap,
+# cv::Mat inside this library only) compressed into the engine's grid, and the map file.
+add_library(stereowalk_rectification STATIC src/rectify_map.cpp)
+target_include_directories(stereowalk_rectification PUBLIC include)
+target_link_libraries(stereowalk_rectification PUBLIC stereowalk_hls Eigen3::Eigen stereowalk_io
+                      PRIVATE opencv_core opencv_calib3d stereowalk_warnings)
