@@ -115,6 +115,22 @@ static uint8_t cmd_block_write(FW_XDATA const uint8_t *p, uint8_t n) {
   return LINK_OK;
 }
 
+/* The map RAM's size: the range of the map pointer (MAP_ADDR_HI:LO). */
+#define MAP_BYTES ((uint16_t)((uint16_t)(STEREO_MAP_ADDR_HI_MAX + 1u) << 8))
+
+static uint8_t cmd_map_write(FW_XDATA const uint8_t *p, uint8_t n) {
+  uint16_t offset;
+  uint8_t i, count;
+  if (n < 3u) return LINK_NACK_BAD_LENGTH;
+  offset = (uint16_t)((uint16_t)p[1] << 8 | p[0]);
+  count = (uint8_t)(n - 2u);
+  if (offset > (uint16_t)(MAP_BYTES - count)) return LINK_NACK_BAD_ADDRESS;
+  hal_fpga_write(STEREO_REG_MAP_ADDR_LO, u16_lo(offset));
+  hal_fpga_write(STEREO_REG_MAP_ADDR_HI, u16_hi(offset));
+  for (i = 2; i < n; ++i) hal_fpga_write(STEREO_REG_MAP_DATA, p[i]);
+  return LINK_OK;
+}
+
 static uint8_t cmd_param_commit(FW_XDATA const uint8_t *p, uint8_t n, FW_XDATA uint8_t *out,
                                 uint8_t *out_length) {
   uint8_t i, status, ctrl, disp_min, disp_max;
@@ -197,6 +213,8 @@ static uint8_t execute(uint8_t cmd, FW_XDATA const uint8_t *p, uint8_t n, FW_XDA
       return cmd_block_read(p, n, out, out_length);
     case LINK_CMD_BLOCK_WRITE:
       return cmd_block_write(p, n);
+    case LINK_CMD_MAP_WRITE:
+      return cmd_map_write(p, n);
     case LINK_CMD_CAM_READ: {
       uint8_t value = 0;
       if (n != 2u) return LINK_NACK_BAD_LENGTH;

@@ -2,6 +2,7 @@
 // 115200-baud UART to the firmware, which drives the Verilated FPGA's bus pins and the camera
 // sensors' SCCB bus, while frames stream through the FPGA and are checked against the model.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <numeric>
@@ -15,6 +16,7 @@
 #include "stereowalk/board/fpga_registers.hpp"
 #include "stereowalk/link/link_client.hpp"
 #include "stereowalk/link/link_protocol.h"
+#include "stereowalk/rectification/map_upload.hpp"
 #include "stereowalk/regmap/camera_regs.hpp"
 #include "stereowalk/regmap/stereo_regs.hpp"
 #include "stereowalk/scene/renderer.hpp"
@@ -175,6 +177,85 @@ TEST_P(BoardLink, GarbageOnTheLineChangesNothing) {
   const link::LinkStatus s = client.status();
   EXPECT_GE(s.crc_errors + s.framing_errors, 2);
   EXPECT_EQ(client.counters().timeouts, 0);
+}
+
+// A barrel-like map with a row shift: sources up to a few pixels away, within the band.
+hls::RectifyGrid smooth_grid(int width, int height, double bend, double shift_y) {
+  hls::RectifyGrid g = hls::RectifyGrid::identity(width, height);
+  for (int gy = 0; gy < g.rows; ++gy)
+    for (int gx = 0; gx < g.columns; ++gx) {
+      const double x = gx * hls::kRectGridStep, y = gy * hls::kRectGridStep;
+      const double nx = (x - width / 2.0) / (width / 2.0), ny = (y - height / 2.0) / (height / 2.0);
+      const double r2 = nx * nx + ny * ny;
+      const auto n = static_cast<std::size_t>(gy * g.columns + gx);
+      g.source_x[n] = static_cast<std::int16_t>(std::lround((x + bend * nx * r2) * 64));
+      g.source_y[n] = static_cast<std::int16_t>(std::lround((y + bend * ny * r2 + shift_y) * 64));
+    }
+  return g;
+}
+
+// The rectification map goes through the link (MAP_WRITE via the firmware) into the buffer that
+// is not active: map A while the camera is idle, swapped in with the first frame; map B while
+// frames run on A. Every frame is bit for bit the model on the camera's images rectified
+// through A (the frames that started before B's swap) or B (after), never anything else; the
+// frames before B's swap outnumber the one that started before the upload. On the RTL board
+// the co-simulation also checks every pixel against its register mirror's prediction.
+TEST_P(BoardLink, RectificationMapsUploadedWhileFramesRun) {
+  const std::uint64_t seed = test_seed(66);
+  board::BoardOptions o = quick_board(seed);
+  o.baud = 1'000'000;  // the map's 3.5 KB in about 50 ms: a dozen frames
+  board::Board b(o);
+  link::LinkClient client(b);
+  const auto shape = board::engine_shape();
+  const int w = shape.width, h = shape.height;
+  const hls::StereoRectifyMap map_b{smooth_grid(w, h, -4.0, 0.0), smooth_grid(w, h, -3.5, 1.5)};
+  const hls::StereoRectifyMap map_a{smooth_grid(w, h, 3.0, -2.0), smooth_grid(w, h, 2.5, 0.75)};
+  stereowalk::rectification::upload_map(client, map_a, w, h);
+  EXPECT_EQ(client.read_register(rm::kRectStatusSwapPending.address),
+            rm::kRectStatusSwapPending.mask());
+  stereowalk::rectification::set_rectification(client, true);
+  EXPECT_EQ(client.read_register(rm::kRectBandRows.address), hls::kRectDefaultBandRows);
+
+  const auto frame = rendered(seed);
+  constexpr int kFrames = 40;
+  b.start_frames(kFrames, [&](int) { return frame; });
+  b.run_until_frames_started(1);
+  stereowalk::rectification::upload_map(client, map_b, w, h);
+  const std::size_t started_during_upload = b.captured().size();
+  ASSERT_LT(started_during_upload, static_cast<std::size_t>(kFrames))
+      << "the frames ended before the upload: they must run through it";
+  const cosim::CosimReport r = b.finish_frames();
+  ASSERT_TRUE(r.ok()) << r.mismatches() << " mismatches, " << r.frames.size() << " of "
+                      << r.frames_expected << " frames";
+  ASSERT_EQ(r.frames.size(), static_cast<std::size_t>(kFrames));
+
+  const auto expected = [&](const cosim::FramePair& in, const hls::StereoRectifyMap& map,
+                            const hls::EngineParams& params) {
+    return hls::compute_disparity(hls::rectify(in.left, map.left),
+                                  hls::rectify(in.right, map.right), params);
+  };
+  const cosim::FramePair& in = b.captured()[0];  // the same scene, noise-free sensors
+  const hls::DisparityFrame with_a = expected(in, map_a, r.frames[0].params);
+  const hls::DisparityFrame with_b = expected(in, map_b, r.frames[0].params);
+  const auto same = [](const stereowalk::video::VideoFrame& f, const hls::DisparityFrame& d) {
+    return f.disparity.disparity16 == d.disparity16 && f.disparity.flags == d.flags &&
+           f.disparity.reliability == d.reliability;
+  };
+  int on_a = 0, on_b = 0;
+  for (std::size_t k = 0; k < r.frames.size(); ++k) {
+    EXPECT_TRUE(b.captured()[k].left == in.left && b.captured()[k].right == in.right) << k;
+    const bool a = same(r.frames[k].frame, with_a), bb = same(r.frames[k].frame, with_b);
+    ASSERT_TRUE(a || bb) << "frame " << k << " is neither map's";
+    ASSERT_FALSE(a && on_b > 0) << "frame " << k << " went back to map A";
+    on_a += a;
+    on_b += bb;
+  }
+  std::cout << on_a << " frames on map A, " << on_b << " on map B (" << started_during_upload
+            << " had started when map B's swap was requested)\n";
+  EXPECT_GE(on_a, 2);
+  EXPECT_GE(on_b, 1);
+  EXPECT_GE(static_cast<std::size_t>(on_a) + 1, started_during_upload);
+  EXPECT_EQ(client.read_register(rm::kRectStatusSwapPending.address), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Fpga, BoardLink, ::testing::ValuesIn(fpga_kinds()),

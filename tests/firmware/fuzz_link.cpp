@@ -26,6 +26,7 @@ bool known_command(std::uint8_t cmd) {
     case LINK_CMD_PING: case LINK_CMD_VERSION: case LINK_CMD_REG_READ: case LINK_CMD_REG_WRITE:
     case LINK_CMD_BLOCK_READ: case LINK_CMD_BLOCK_WRITE: case LINK_CMD_CAM_READ:
     case LINK_CMD_CAM_WRITE: case LINK_CMD_PARAM_COMMIT: case LINK_CMD_STATUS:
+    case LINK_CMD_MAP_WRITE:
       return true;
     default:
       return false;

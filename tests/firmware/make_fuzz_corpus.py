@@ -9,11 +9,16 @@ files only NACKs, so this script's CRC and COBS must agree with the firmware's.
 """
 import pathlib
 import sys
+import tomllib
 
 PING, VERSION, REG_READ, REG_WRITE, BLOCK_READ, BLOCK_WRITE = 0x01, 0x02, 0x10, 0x11, 0x12, 0x13
 CAM_READ, CAM_WRITE, PARAM_COMMIT, STATUS = 0x20, 0x21, 0x30, 0x40
 CTRL, DISP_MIN, DISP_MAX, TEXTURE_MIN, SCORE_MIN, OUTPUT_MODE, SCRATCH, ID = 2, 4, 5, 6, 7, 10, 15, 0
 CAM_CTRL, CAM_GAIN, CAM_EXPOSURE = 2, 3, 4
+MAP_WRITE = 0x14
+# The first address past the engine's registers (regmap/stereo_regs.toml, the single source).
+with open(pathlib.Path(__file__).parent.parent.parent / "regmap" / "stereo_regs.toml", "rb") as _f:
+    REG_COUNT = len(tomllib.load(_f)["register"])
 
 
 def crc16(data: bytes) -> int:
@@ -61,9 +66,11 @@ def corpus() -> dict:
     c["valid_version"] = bytes([0]) + frame(2, VERSION)
     c["valid_reg_read"] = bytes([0]) + frame(3, REG_READ, [ID]) + frame(4, REG_READ, [0x0B])
     c["valid_reg_write"] = bytes([0]) + frame(5, REG_WRITE, [SCRATCH, 0xA5]) + frame(6, REG_WRITE, [CTRL, 0])
-    c["valid_block_read"] = bytes([1]) + frame(7, BLOCK_READ, [0, 16])
+    c["valid_block_read"] = bytes([1]) + frame(7, BLOCK_READ, [0, REG_COUNT])
     c["valid_block_write"] = bytes([0]) + frame(8, BLOCK_WRITE, [DISP_MIN, 3, 40, 0, 200, 9, 9, 1])
     c["valid_cam_read"] = bytes([0]) + frame(9, CAM_READ, [0, 0]) + frame(10, CAM_READ, [1, CAM_GAIN])
+    c["valid_map_write"] = bytes([0]) + frame(12, MAP_WRITE, [0x00, 0x01] + list(range(1, 31)))
+    c["nack_map_write_past_the_map"] = bytes([0]) + frame(13, MAP_WRITE, [0xF8, 0x1F] + [7] * 9)
     c["valid_cam_write"] = bytes([0]) + frame(11, CAM_WRITE, [1, CAM_EXPOSURE, 0x40])
     c["valid_param_commit"] = bytes([0x80]) + frame(
         12, PARAM_COMMIT, [DISP_MIN, 8, DISP_MAX, 48, TEXTURE_MIN, 0, OUTPUT_MODE, 2])
@@ -85,7 +92,7 @@ def corpus() -> dict:
         43, PARAM_COMMIT, [DISP_MIN, 30, DISP_MAX, 31]) + frame(44, CAM_WRITE, [0, CAM_GAIN, 200])
     c["nack_bad_length"] = bytes([0]) + frame(45, REG_WRITE, [SCRATCH, 1], length=3) + frame(
         46, PING, bytes(33))
-    c["nack_bad_address"] = bytes([0]) + frame(47, REG_READ, [0x10]) + frame(48, CAM_READ, [2, 0])
+    c["nack_bad_address"] = bytes([0]) + frame(47, REG_READ, [REG_COUNT]) + frame(48, CAM_READ, [2, 0])
     c["nack_commit_not_a_parameter"] = bytes([0]) + frame(52, PARAM_COMMIT, [SCRATCH, 1]) + frame(
         53, PARAM_COMMIT, [SCORE_MIN, 1, ID, 0x53])
     c["nack_unknown_command"] = bytes([0]) + frame(49, 0x55, [1, 2, 3])

@@ -304,7 +304,7 @@ inline std::vector<Frame> split_frames(const Bytes& stream) {
 // A request command that writes registers (the only ones that may change register_dump).
 inline bool is_write_command(std::uint8_t cmd) {
   return cmd == LINK_CMD_REG_WRITE || cmd == LINK_CMD_BLOCK_WRITE || cmd == LINK_CMD_CAM_WRITE ||
-         cmd == LINK_CMD_PARAM_COMMIT;
+         cmd == LINK_CMD_PARAM_COMMIT || cmd == LINK_CMD_MAP_WRITE;
 }
 
 }  // namespace stereowalk::fwtest

@@ -173,7 +173,7 @@ TEST(LinkCobs, DecodeErrorsAndEdges) {
 constexpr std::uint8_t kKnownCommands[] = {
     LINK_CMD_PING,       LINK_CMD_VERSION,    LINK_CMD_REG_READ,  LINK_CMD_REG_WRITE,
     LINK_CMD_BLOCK_READ, LINK_CMD_BLOCK_WRITE, LINK_CMD_CAM_READ, LINK_CMD_CAM_WRITE,
-    LINK_CMD_PARAM_COMMIT, LINK_CMD_STATUS};
+    LINK_CMD_PARAM_COMMIT, LINK_CMD_STATUS, LINK_CMD_MAP_WRITE};
 
 std::size_t camera_dump_index(unsigned sensor, std::uint8_t reg) {
   for (std::size_t i = 0; i < cam::kRegisters.size(); ++i)
@@ -320,6 +320,10 @@ TEST_F(FirmwareLink, RegisterWriteFollowsTheMapForEveryAddressAndValue) {
         expect[fpga_dump_index(addr)] = static_cast<std::uint8_t>(value & stored);
         if (map_shadowed(addr))
           expect[fpga_dump_index(rm::kStatusParamsPending.address)] |= rm::kStatusParamsPending.mask();
+        // RECT_CTRL.SWAP (w1p) requests a swap: pending until a frame starts (none does here).
+        if (addr == rm::kMapCtrlSwap.address && (value & rm::kMapCtrlSwap.mask()) != 0)
+          expect[fpga_dump_index(rm::kRectStatusSwapPending.address)] |=
+              rm::kRectStatusSwapPending.mask();
       }
       const std::size_t writes = board.fpga_writes.size();
       ASSERT_EQ(status_of(LINK_CMD_REG_WRITE, {addr, value}), want) << "addr " << a << " value " << v;
@@ -328,8 +332,9 @@ TEST_F(FirmwareLink, RegisterWriteFollowsTheMapForEveryAddressAndValue) {
       acks += want == LINK_OK;
     }
   }
-  // CTRL 8, DISP_MIN 62, DISP_MAX 62, 4 x 256, OUTPUT_MODE 3, SCRATCH 256
-  EXPECT_EQ(acks, 8 + 62 + 62 + 4 * 256 + 3 + 256);
+  // CTRL 8, DISP_MIN 62, DISP_MAX 62, 4 x 256, OUTPUT_MODE 3, SCRATCH 256, RECT_CTRL 4,
+  // MAP_ADDR_LO 256, MAP_ADDR_HI 32, MAP_DATA 256
+  EXPECT_EQ(acks, 8 + 62 + 62 + 4 * 256 + 3 + 256 + 4 + 256 + 32 + 256);
 }
 
 TEST_F(FirmwareLink, BlockRead) {
@@ -348,8 +353,11 @@ TEST_F(FirmwareLink, BlockRead) {
   EXPECT_EQ(status_of(LINK_CMD_BLOCK_READ, {0x00, LINK_PAYLOAD_MAX + 1}), LINK_NACK_BAD_LENGTH);
   EXPECT_EQ(status_of(LINK_CMD_BLOCK_READ, {0x00}), LINK_NACK_BAD_LENGTH);
   EXPECT_EQ(status_of(LINK_CMD_BLOCK_READ, {0x00, 1, 1}), LINK_NACK_BAD_LENGTH);
-  EXPECT_EQ(status_of(LINK_CMD_BLOCK_READ, {STEREO_REG_SCRATCH, 2}), LINK_NACK_BAD_ADDRESS);
-  EXPECT_EQ(status_of(LINK_CMD_BLOCK_READ, {0x00, 17}), LINK_NACK_BAD_ADDRESS);
+  const auto last = static_cast<std::uint8_t>(rm::kRegisters.size() - 1);
+  EXPECT_EQ(status_of(LINK_CMD_BLOCK_READ, {last, 2}), LINK_NACK_BAD_ADDRESS);
+  EXPECT_EQ(status_of(LINK_CMD_BLOCK_READ,
+                      {0x00, static_cast<std::uint8_t>(rm::kRegisters.size() + 1)}),
+            LINK_NACK_BAD_ADDRESS);
   EXPECT_EQ(status_of(LINK_CMD_BLOCK_READ, {0xFF, 1}), LINK_NACK_BAD_ADDRESS);
   EXPECT_EQ(status_of(LINK_CMD_BLOCK_READ, {0xF0, LINK_PAYLOAD_MAX}), LINK_NACK_BAD_ADDRESS);
 }
@@ -381,7 +389,9 @@ TEST_F(FirmwareLink, BlockWriteChecksEverythingFirst) {
   // Spanning a read-only register, past the map, too short.
   EXPECT_EQ(status_of(LINK_CMD_BLOCK_WRITE, {STEREO_REG_OUTPUT_MODE, 1, 0, 0}), LINK_NACK_READ_ONLY);
   EXPECT_EQ(status_of(LINK_CMD_BLOCK_WRITE, {STEREO_REG_CTRL, 1, 0}), LINK_NACK_READ_ONLY);
-  EXPECT_EQ(status_of(LINK_CMD_BLOCK_WRITE, {STEREO_REG_SCRATCH, 1, 2}), LINK_NACK_BAD_ADDRESS);
+  EXPECT_EQ(status_of(LINK_CMD_BLOCK_WRITE,
+                      {static_cast<std::uint8_t>(rm::kRegisters.size() - 1), 1, 2}),
+            LINK_NACK_BAD_ADDRESS);
   EXPECT_EQ(status_of(LINK_CMD_BLOCK_WRITE, {0xFF, 1}), LINK_NACK_BAD_ADDRESS);
   EXPECT_EQ(status_of(LINK_CMD_BLOCK_WRITE, {STEREO_REG_SCRATCH}), LINK_NACK_BAD_LENGTH);
   EXPECT_EQ(register_dump(board), before);
@@ -518,7 +528,8 @@ TEST_F(FirmwareLink, ParamCommitRefusals) {
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_CTRL, 1}), LINK_NACK_BAD_ADDRESS);
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_NUM_UNITS, 64}), LINK_NACK_READ_ONLY);
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_ID, 0x53}), LINK_NACK_READ_ONLY);
-  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {0x10, 0}), LINK_NACK_BAD_ADDRESS);
+  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {static_cast<std::uint8_t>(rm::kRegisters.size()), 0}),
+            LINK_NACK_BAD_ADDRESS);
   // ... after good pairs: the whole set refused.
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_SCORE_MIN, 1, STEREO_REG_STATUS, 0}),
             LINK_NACK_READ_ONLY);
@@ -591,6 +602,56 @@ TEST_F(FirmwareLink, StatusReportsEngineAndCounters) {
   EXPECT_EQ(status_of(LINK_CMD_STATUS, {0}), LINK_NACK_BAD_LENGTH);
 }
 
+// MAP_WRITE: the pointer, then one MAP_DATA write per byte, into the buffer that is not
+// active; after RECT_CTRL.SWAP and a frame start the frame's map holds the bytes.
+TEST_F(FirmwareLink, MapWriteFillsTheBackBufferThroughThePointer) {
+  Bytes payload{0x10, 0x01};  // offset 0x0110: node (2, 1), left sx first
+  for (int i = 0; i < 16; ++i) payload.push_back(static_cast<std::uint8_t>(0xA0 + i));
+  board.fpga_writes.clear();
+  EXPECT_EQ(status_of(LINK_CMD_MAP_WRITE, payload), LINK_OK);
+  ASSERT_EQ(board.fpga_writes.size(), 18u);
+  EXPECT_EQ(board.fpga_writes[0], std::pair(std::uint8_t{STEREO_REG_MAP_ADDR_LO}, std::uint8_t{0x10}));
+  EXPECT_EQ(board.fpga_writes[1], std::pair(std::uint8_t{STEREO_REG_MAP_ADDR_HI}, std::uint8_t{0x01}));
+  for (std::size_t i = 2; i < 18; ++i)
+    EXPECT_EQ(board.fpga_writes[i], std::pair(std::uint8_t{STEREO_REG_MAP_DATA}, payload[i])) << i;
+  // Nothing is active yet: the frame passes through (ENABLE 0) and then reads buffer 0.
+  EXPECT_EQ(status_of(LINK_CMD_REG_WRITE, {STEREO_REG_MAP_CTRL, STEREO_MAP_CTRL_SWAP_MASK}),
+            LINK_OK);
+  EXPECT_NE(board.fpga.peek(STEREO_REG_RECT_STATUS) & STEREO_RECT_STATUS_SWAP_PENDING_MASK, 0);
+  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_RECT_CTRL, STEREO_RECT_CTRL_ENABLE_MASK}),
+            LINK_OK);
+  ASSERT_TRUE(board.fpga.frame_start());
+  EXPECT_EQ(board.fpga.peek(STEREO_REG_RECT_STATUS),
+            STEREO_RECT_STATUS_ACTIVE_MAP_MASK);  // swapped, nothing pending
+  const auto map = board.fpga.frame_map(352, 288);
+  ASSERT_TRUE(map.has_value());
+  EXPECT_EQ(static_cast<std::uint16_t>(map->left.x_at(2, 1)), 0xA1A0);
+  EXPECT_EQ(static_cast<std::uint16_t>(map->left.y_at(2, 1)), 0xA3A2);
+  EXPECT_EQ(static_cast<std::uint16_t>(map->right.x_at(2, 1)), 0xA5A4);
+  EXPECT_EQ(static_cast<std::uint16_t>(map->right.y_at(2, 1)), 0xA7A6);
+  EXPECT_EQ(static_cast<std::uint16_t>(map->left.x_at(3, 1)), 0xA9A8);
+  EXPECT_EQ(static_cast<std::uint16_t>(map->right.y_at(3, 1)), 0xAFAE);
+}
+
+TEST_F(FirmwareLink, MapWriteRefusals) {
+  const unsigned map_bytes = (STEREO_MAP_ADDR_HI_MAX + 1u) << 8;  // 8 KiB
+  const auto at = [](unsigned offset, std::size_t count) {
+    Bytes p(2 + count, 0x5A);
+    p[0] = static_cast<std::uint8_t>(offset);
+    p[1] = static_cast<std::uint8_t>(offset >> 8);
+    return p;
+  };
+  board.fpga_writes.clear();
+  EXPECT_EQ(status_of(LINK_CMD_MAP_WRITE, {}), LINK_NACK_BAD_LENGTH);
+  EXPECT_EQ(status_of(LINK_CMD_MAP_WRITE, {0x00, 0x00}), LINK_NACK_BAD_LENGTH);
+  EXPECT_EQ(status_of(LINK_CMD_MAP_WRITE, at(map_bytes - 3, 4)), LINK_NACK_BAD_ADDRESS);
+  EXPECT_EQ(status_of(LINK_CMD_MAP_WRITE, at(0xFFFF, 1)), LINK_NACK_BAD_ADDRESS);
+  EXPECT_TRUE(board.fpga_writes.empty()) << "a refused request wrote nothing";
+  EXPECT_EQ(status_of(LINK_CMD_MAP_WRITE, at(map_bytes - 30, LINK_PAYLOAD_MAX - 2)), LINK_OK);
+  EXPECT_EQ(status_of(LINK_CMD_MAP_WRITE, at(0, 1)), LINK_OK);
+  EXPECT_EQ(board.fpga_writes.size(), 2u + 30u + 3u);
+}
+
 TEST_F(FirmwareLink, EachCommandChecksItsLength) {
   const Bytes before = register_dump(board);
   const struct {
@@ -604,6 +665,7 @@ TEST_F(FirmwareLink, EachCommandChecksItsLength) {
       {LINK_CMD_REG_WRITE, {STEREO_REG_SCRATCH, 1, 2}},
       {LINK_CMD_BLOCK_READ, {}},
       {LINK_CMD_BLOCK_WRITE, {}},
+      {LINK_CMD_MAP_WRITE, {0x00, 0x00}},
       {LINK_CMD_CAM_READ, {0, 3, 0}},
       {LINK_CMD_CAM_WRITE, {0, 3, 64, 0}},
       {LINK_CMD_CAM_WRITE, {}},
@@ -823,7 +885,7 @@ TEST_F(BadInput, UnknownCommands) {
     }
     ++unknown;
   }
-  EXPECT_EQ(unknown, 246);
+  EXPECT_EQ(unknown, 245);
   EXPECT_EQ(register_dump(board), baseline);
   EXPECT_TRUE(board.fpga_writes.empty());
 }
@@ -840,7 +902,8 @@ TEST_F(BadInput, WritesToReadOnlyRegisters) {
       EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {reg.address, v}), LINK_NACK_READ_ONLY) << reg.name;
     }
   }
-  EXPECT_EQ(read_only, 7);  // ID VERSION STATUS FRAME_COUNT_LO/HI WINDOW NUM_UNITS
+  EXPECT_EQ(read_only, 9);  // ID VERSION STATUS FRAME_COUNT_LO/HI WINDOW NUM_UNITS RECT_STATUS
+                            // RECT_BAND_ROWS
   for (const auto& reg : cam::kRegisters) {
     std::uint8_t stored = 0;
     if (map_write_status(cam::kFields, reg.address, 0, stored) != LINK_NACK_READ_ONLY) continue;
@@ -849,7 +912,7 @@ TEST_F(BadInput, WritesToReadOnlyRegisters) {
       EXPECT_EQ(status_of(LINK_CMD_CAM_WRITE, {s, reg.address, board.sensors[s].peek(reg.address)}),
                 LINK_NACK_READ_ONLY) << reg.name;
   }
-  EXPECT_EQ(read_only, 7 + 3);  // CHIP_ID VERSION MEAN_LUMA
+  EXPECT_EQ(read_only, 9 + 3);  // CHIP_ID VERSION MEAN_LUMA
   EXPECT_EQ(register_dump(board), baseline);
   EXPECT_TRUE(board.fpga_writes.empty());
   EXPECT_EQ(board.sensors[0].writes + board.sensors[1].writes, 0);

@@ -24,6 +24,7 @@ PING, VERSION, REG_READ, REG_WRITE = _CMD["PING"], _CMD["VERSION"], _CMD["REG_RE
 BLOCK_READ, BLOCK_WRITE = _CMD["BLOCK_READ"], _CMD["BLOCK_WRITE"]
 CAM_READ, CAM_WRITE, PARAM_COMMIT, STATUS = (_CMD["CAM_READ"], _CMD["CAM_WRITE"],
                                              _CMD["PARAM_COMMIT"], _CMD["STATUS"])
+MAP_WRITE = _CMD["MAP_WRITE"]
 
 
 def _addresses(toml):
@@ -35,6 +36,7 @@ _ENGINE, _CAMERA = _addresses("stereo_regs.toml"), _addresses("camera_regs.toml"
 ID, CTRL, DISP_MIN, DISP_MAX = _ENGINE["ID"], _ENGINE["CTRL"], _ENGINE["DISP_MIN"], _ENGINE["DISP_MAX"]
 TEXTURE_MIN, SCORE_MIN = _ENGINE["TEXTURE_MIN"], _ENGINE["SCORE_MIN"]
 OUTPUT_MODE, SCRATCH = _ENGINE["OUTPUT_MODE"], _ENGINE["SCRATCH"]
+REG_COUNT = len(_ENGINE)  # the addresses run 0 .. REG_COUNT - 1
 CAM_CHIP_ID, CAM_CTRL, CAM_GAIN, CAM_MEAN_LUMA = (_CAMERA["CHIP_ID"], _CAMERA["CTRL"],
                                                   _CAMERA["GAIN"], _CAMERA["MEAN_LUMA"])
 
@@ -96,7 +98,7 @@ def exchanges():
     yield req(seq(), REG_READ, [SCRATCH]), "reg read SCRATCH"
     yield req(seq(), BLOCK_WRITE, [TEXTURE_MIN, 5, 100, 20, 30]), \
         "block write TEXTURE_MIN..RELIABILITY_MIN"
-    yield req(seq(), BLOCK_READ, [0, 16]), "block read of all 16 registers"
+    yield req(seq(), BLOCK_READ, [0, REG_COUNT]), "block read of all %d registers" % REG_COUNT
     yield req(seq(), PARAM_COMMIT, [DISP_MIN, 4, DISP_MAX, 40, OUTPUT_MODE, 1]), \
         "param commit DISP_MIN, DISP_MAX, OUTPUT_MODE"
     yield req(seq(), BLOCK_READ, [CTRL, 9]), "block read CTRL..OUTPUT_MODE (PARAM_HOLD released)"
@@ -106,10 +108,13 @@ def exchanges():
     yield req(seq(), REG_WRITE, [ID, 0x12]), "reg write ID: read-only"
     yield req(seq(), REG_WRITE, [DISP_MIN, 62]), "reg write DISP_MIN 62: out of range"
     yield req(seq(), REG_WRITE, [OUTPUT_MODE, 3]), "reg write OUTPUT_MODE 3: out of range"
-    yield req(seq(), REG_WRITE, [0x10, 0]), "reg write 0x10: no such register"
+    yield req(seq(), REG_WRITE, [REG_COUNT, 0]), "reg write 0x%02x: no such register" % REG_COUNT
+    yield req(seq(), MAP_WRITE, [0x08, 0x01] + list(range(0x40, 0x50))), \
+        "map write 16 bytes at 0x0108 (MAP_ADDR_LO, _HI, then MAP_DATA per byte)"
+    yield req(seq(), MAP_WRITE, [0xFF, 0x1F, 1, 2]), "map write past the map's 8 KiB: bad address"
     yield req(seq(), BLOCK_WRITE, [SCORE_MIN, 1, 2, 3, 0x40]), \
         "block write ending in OUTPUT_MODE 0x40: out of range, nothing written"
-    yield req(seq(), BLOCK_READ, [10, 8]), "block read past the last register"
+    yield req(seq(), BLOCK_READ, [REG_COUNT - 6, 8]), "block read past the last register"
     yield req(seq(), BLOCK_READ, [0, 0]), "block read of 0 registers: bad length"
     yield req(seq(), PARAM_COMMIT, [DISP_MIN, 30, DISP_MAX, 31]), \
         "param commit DISP_MAX < DISP_MIN + 2: out of range"

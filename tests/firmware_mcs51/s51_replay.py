@@ -23,7 +23,13 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 
+# The engine's registers (regmap/stereo_regs.toml: addresses 0 .. REG_COUNT - 1), the part of
+# the FPGA's bus the firmware reads and writes.
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "regmap",
+                       "stereo_regs.toml"), "rb") as _f:
+    REG_COUNT = len(tomllib.load(_f)["register"])
 BOOT_STEPS = 40000       # instructions before the UART takes input: SDCC's start-up clears
                          # the internal and the external RAM, then hal_mcs51_init and fw_init
 RUN_STEPS = 5000000      # at most, for all exchanges (5 s simulated; a breakpoint ends it)
@@ -104,8 +110,8 @@ def run_s51(args, exchanges, fpga_image, answer_bytes):
     byte the host build sent (its count); a few more steps send it, `state` reports the
     stack's high-water mark, and s51 quits."""
     send_at = code_address(args.map, "_hal_uart_send")
-    if any(fpga_image[16:]):
-        raise RuntimeError("the FPGA image has bytes past its 16 registers")
+    if any(fpga_image[REG_COUNT:]):
+        raise RuntimeError("the FPGA image has bytes past its %d registers" % REG_COUNT)
     tmp = tempfile.mkdtemp(prefix="stereowalk-s51-")
     uart_in = os.path.join(tmp, "uart_in")
     uart_out = os.path.join(tmp, "uart_out")
@@ -116,7 +122,7 @@ def run_s51(args, exchanges, fpga_image, answer_bytes):
         f.write("\n".join([
             'file "%s"' % args.ihx,
             "fill xram 0x8000 0x80ff 0",
-            "set memory xram 0x8000 " + " ".join("0x%02x" % b for b in fpga_image[:16]),
+            "set memory xram 0x8000 " + " ".join("0x%02x" % b for b in fpga_image[:REG_COUNT]),
             "break 0x%04x %d" % (send_at, answer_bytes),
             "step %d" % BOOT_STEPS,
             "expression uart0_check_often=1",

@@ -1,7 +1,7 @@
 /* fw/fw_hal.h for an 8052 at 11.0592 MHz (SDCC, --model-small): one machine cycle is 12 clocks,
  * 1.085 us.
  *
- *   FPGA      the stereo engine's 16 registers on the external bus at 0x8000 + address (MOVX;
+ *   FPGA      the stereo engine's registers on the external bus at 0x8000 + address (MOVX;
  *             the FPGA decodes A15; the board's 1 KiB of external RAM sits at 0x0000, its
  *             first page the UART's receive FIFO)
  *   UART      115200 8N1, mode 1, timer 2 as the baud generator (RCAP2 = 0xFFFD:

@@ -213,6 +213,19 @@ void LinkClient::write_block(std::uint8_t address, std::span<const std::uint8_t>
   expect_ok(LINK_CMD_BLOCK_WRITE, p);
 }
 
+void LinkClient::write_map(std::uint16_t offset, std::span<const std::uint8_t> bytes) {
+  constexpr std::size_t kChunk = LINK_PAYLOAD_MAX - 2u;
+  for (std::size_t at = 0; at < bytes.size(); at += kChunk) {
+    const std::size_t n = std::min(kChunk, bytes.size() - at);
+    const auto start = static_cast<std::uint16_t>(offset + at);
+    std::vector<std::uint8_t> p{static_cast<std::uint8_t>(start & 0xFFu),
+                                static_cast<std::uint8_t>(start >> 8)};
+    p.insert(p.end(), bytes.begin() + static_cast<std::ptrdiff_t>(at),
+             bytes.begin() + static_cast<std::ptrdiff_t>(at + n));
+    expect_ok(LINK_CMD_MAP_WRITE, p);
+  }
+}
+
 std::uint8_t LinkClient::read_camera(std::uint8_t sensor, std::uint8_t reg) {
   const std::array<std::uint8_t, 2> p{sensor, reg};
   const Response r = expect_ok(LINK_CMD_CAM_READ, p);

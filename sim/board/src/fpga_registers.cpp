@@ -13,8 +13,8 @@ bool same(const rm::FieldInfo& a, const rm::FieldInfo& b) {
 }
 }  // namespace
 
-FpgaRegisters::FpgaRegisters(int window, int num_units)
-    : window_(window), num_units_(num_units) {
+FpgaRegisters::FpgaRegisters(int window, int num_units, int band_rows)
+    : window_(window), num_units_(num_units), band_rows_(band_rows) {
   for (const auto& f : rm::kFields)
     if (f.access == rm::Access::kReadWrite)
       stored_[f.address] = static_cast<std::uint8_t>(stored_[f.address] | (f.reset << f.lsb));
@@ -40,6 +40,9 @@ unsigned FpgaRegisters::hardware_field(const rm::FieldInfo& f) const {
   if (same(f, rm::kFrameCountHi)) return frame_count_hi_latch_;
   if (same(f, rm::kWindow)) return static_cast<unsigned>(window_);
   if (same(f, rm::kNumUnits)) return static_cast<unsigned>(num_units_);
+  if (same(f, rm::kRectStatusSwapPending)) return swap_pending_;
+  if (same(f, rm::kRectStatusActiveMap)) return static_cast<unsigned>(active_map_);
+  if (same(f, rm::kRectBandRows)) return static_cast<unsigned>(band_rows_);
   return 0;
 }
 
@@ -71,23 +74,38 @@ void FpgaRegisters::write(std::uint8_t address, std::uint8_t value) {
     if (f.access == rm::Access::kReadWrite) {
       stored_[address] = static_cast<std::uint8_t>((stored_[address] & ~f.mask()) | (value & f.mask()));
       if (f.shadowed) pending_ = true;
-    } else if (f.access == rm::Access::kWrite1Pulse && (value & f.mask()) != 0 &&
-               same(f, rm::kCtrlSoftReset)) {
-      overflow_ = sync_lost_ = rejected_ = false;
-      in_frame_ = false;
+    } else if (f.access == rm::Access::kWrite1Pulse && (value & f.mask()) != 0) {
+      if (same(f, rm::kCtrlSoftReset)) {
+        overflow_ = sync_lost_ = rejected_ = false;
+        in_frame_ = false;
+      } else if (same(f, rm::kMapCtrlSwap)) {
+        swap_pending_ = true;
+      }
     }
+  }
+  if (address == rm::kMapAddrLo.address || address == rm::kMapAddrHi.address) {
+    map_pointer_ = field(rm::kMapAddrHi.address, rm::kMapAddrHi.lsb, rm::kMapAddrHi.width) << 8 |
+                   field(rm::kMapAddrLo.address, rm::kMapAddrLo.lsb, rm::kMapAddrLo.width);
+  } else if (address == rm::kMapData.address) {
+    map_ram_[static_cast<std::size_t>(1 - active_map_)][map_pointer_] = value;
+    map_pointer_ = (map_pointer_ + 1) % kMapBytes;
   }
 }
 
 bool FpgaRegisters::frame_start() {
   if (!enabled()) return false;
   in_frame_ = true;
+  if (swap_pending_) {
+    active_map_ = 1 - active_map_;
+    swap_pending_ = false;
+  }
   auto get = [&](const rm::FieldInfo& f) { return field(f.address, f.lsb, f.width); };
   if (get(rm::kCtrlParamHold) != 0) return true;
   pending_ = false;
   bool ok = true;
   for (const rm::FieldInfo* f : {&rm::kDispMin, &rm::kDispMax, &rm::kTextureMin, &rm::kScoreMin,
-                                 &rm::kAmbiguityMin, &rm::kReliabilityMin, &rm::kOutputMode}) {
+                                 &rm::kAmbiguityMin, &rm::kReliabilityMin, &rm::kOutputMode,
+                                 &rm::kRectCtrlEnable}) {
     const unsigned v = get(*f);
     ok = ok && v >= f->min && v <= f->max;
   }
@@ -101,7 +119,28 @@ bool FpgaRegisters::frame_start() {
                               u8(rm::kTextureMin),   u8(rm::kScoreMin),
                               u8(rm::kAmbiguityMin), u8(rm::kReliabilityMin)};
   active_mode_ = static_cast<int>(get(rm::kOutputMode));
+  rect_enabled_ = get(rm::kRectCtrlEnable) != 0;
   return true;
+}
+
+std::optional<hls::StereoRectifyMap> FpgaRegisters::frame_map(int width, int height) const {
+  if (!rect_enabled_) return std::nullopt;
+  hls::StereoRectifyMap map = hls::StereoRectifyMap::identity(width, height);
+  const std::vector<std::uint8_t>& ram = map_ram_[static_cast<std::size_t>(active_map_)];
+  const auto i16 = [&ram](int at) {
+    return static_cast<std::int16_t>(ram[static_cast<std::size_t>(at)] |
+                                     ram[static_cast<std::size_t>(at + 1)] << 8);
+  };
+  for (int gy = 0; gy < map.left.rows; ++gy)
+    for (int gx = 0; gx < map.left.columns; ++gx) {
+      const int at = hls::rect_map_address(gx, gy);
+      const auto n = static_cast<std::size_t>(gy * map.left.columns + gx);
+      map.left.source_x[n] = i16(at);
+      map.left.source_y[n] = i16(at + 2);
+      map.right.source_x[n] = i16(at + 4);
+      map.right.source_y[n] = i16(at + 6);
+    }
+  return map;
 }
 
 void FpgaRegisters::frame_done() {

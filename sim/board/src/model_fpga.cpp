@@ -1,15 +1,18 @@
 // The model engine on the board: FpgaRegisters for the register block, hls::compute_disparity
 // for the datapath, video::encode_frame for the output port and the host's decoder behind it.
 // Frames take the RTL's time (one pixel per clock, the camera's blanking); the output of a
-// frame appears when its last pixel is in.
+// frame appears when its last pixel is in, or, rectified (hls::rectify with the frame's map
+// first), once the rectifier has sent its last rows (reach + 1 rows at a pixel a clock).
 #include <algorithm>
 #include <deque>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
 #include "stereowalk/board/fpga.hpp"
 #include "stereowalk/board/fpga_registers.hpp"
+#include "stereowalk/hls/rectify.hpp"
 #include "stereowalk/video/bt656.hpp"
 
 namespace stereowalk::board {
@@ -106,6 +109,11 @@ class ModelFpga final : public Fpga {
       enabled_ = registers_.frame_start();
       params_ = registers_.active_params();
       mode_ = registers_.active_mode();
+      map_ = enabled_ ? registers_.frame_map(current_.left.width(), current_.left.height())
+                      : std::nullopt;
+      if (map_)
+        wait_ += static_cast<long>(hls::rect_band_reach(registers_.band_rows()) + 1) *
+                 current_.left.width();
       return;
     }
     // The frame's last pixel is in: its output.
@@ -124,6 +132,10 @@ class ModelFpga final : public Fpga {
     v.header.width = current_.left.width();
     v.header.height = current_.left.height();
     v.header.params = params_;
+    if (map_) {
+      current_.left = hls::rectify(current_.left, map_->left, registers_.band_rows());
+      current_.right = hls::rectify(current_.right, map_->right, registers_.band_rows());
+    }
     if (mode_ == video::kModeLuma) v.luma = current_.left;
     else if (mode_ == video::kModeDisparity)
       v.disparity = hls::compute_disparity(current_.left, current_.right, params_, v.header.window);
@@ -156,6 +168,7 @@ class ModelFpga final : public Fpga {
   long wait_ = 0;
   bool in_frame_ = false, enabled_ = false;
   cosim::FramePair current_;
+  std::optional<hls::StereoRectifyMap> map_;  // the frame's rectification, if any
   hls::EngineParams params_;
   int mode_ = 0;
   std::uint8_t status_ = 0;  // the frame's header status

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <optional>
 #include <tuple>
 #include <random>
 #include <stdexcept>
@@ -13,6 +14,7 @@
 
 #include "Vstereo_engine.h"
 #include "stereowalk/board/fpga_registers.hpp"
+#include "stereowalk/hls/rectify.hpp"
 #include "stereowalk/cosim/mcu_bus_driver.hpp"
 #include "stereowalk/regmap/stereo_regs.hpp"
 
@@ -43,6 +45,7 @@ struct StartedFrame {
   std::uint64_t first_pixel_cycle;
   hls::EngineParams params;
   int mode;
+  std::optional<hls::StereoRectifyMap> map;  // the frame's rectification (RECT_CTRL.ENABLE)
 };
 
 struct DecodedFrame {
@@ -252,7 +255,9 @@ class EngineCosim::Impl {
   // Per epoch, by frame number (mod 2^16: FRAME_COUNT's width), over every start().
   std::vector<std::vector<StartedFrame>> started_{1};
   std::vector<DecodedFrame> decoded_;
-  std::vector<std::tuple<std::int64_t, hls::EngineParams, hls::DisparityFrame>> model_cache_;
+  std::vector<std::tuple<std::int64_t, hls::EngineParams, hls::DisparityFrame,
+                         std::optional<hls::StereoRectifyMap>>>
+      model_cache_;
 };
 
 // One cycle of the camera: the writes due at its pixel, blanking before a line (and between
@@ -303,8 +308,8 @@ void EngineCosim::Impl::feed_step() {
   const std::uint64_t c = cycle_;
   cycle();
   if (f.i == 0 && counts && registers_.frame_start())
-    started_[epoch_].push_back(
-        {inputs_before_ + f.k, c, registers_.active_params(), registers_.active_mode()});
+    started_[epoch_].push_back({inputs_before_ + f.k, c, registers_.active_params(),
+                                registers_.active_mode(), registers_.frame_map(g.width, g.height)});
   if (!ready) return;
   f.holding = false;
   f.prepared = false;
@@ -346,14 +351,22 @@ FrameReport EngineCosim::Impl::report_frame(const DecodedFrame& d,
   const video::FrameHeader& h = d.frame.header;
   r.header_ok = h.params == s.params && h.mode == s.mode && h.width == g.width &&
                 h.height == g.height && h.window == g.window;
-  const FramePair& in = frames[static_cast<std::size_t>(local)];
+  // What the matcher sees: the camera's frame, rectified through the frame's map if it has one.
+  FramePair in = frames[static_cast<std::size_t>(local)];
+  if (s.map) {
+    const int band = registers_.band_rows();
+    in.left = hls::rectify(in.left, s.map->left, band);
+    in.right = hls::rectify(in.right, s.map->right, band);
+  }
   if (s.mode == video::kModeDisparity) {
     auto it = std::find_if(model_cache_.begin(), model_cache_.end(), [&](const auto& c) {
-      return std::get<0>(c) == s.input_index && std::get<1>(c) == s.params;
+      return std::get<0>(c) == s.input_index && std::get<1>(c) == s.params &&
+             std::get<3>(c) == s.map;
     });
     if (it == model_cache_.end()) {
       model_cache_.emplace_back(s.input_index, s.params,
-                                hls::compute_disparity(in.left, in.right, s.params, g.window));
+                                hls::compute_disparity(in.left, in.right, s.params, g.window),
+                                s.map);
       it = std::prev(model_cache_.end());
     }
     compare(r, d.frame, std::get<2>(*it));

@@ -52,6 +52,12 @@ extern "C" {
 #define LINK_CMD_REG_WRITE 0x11u    /* addr value -> - */
 #define LINK_CMD_BLOCK_READ 0x12u   /* addr count(1..LINK_PAYLOAD_MAX) -> count values */
 #define LINK_CMD_BLOCK_WRITE 0x13u  /* addr values(1..LINK_PAYLOAD_MAX-1) -> -; all checked first */
+#define LINK_CMD_MAP_WRITE 0x14u    /* offset(u16 LE) bytes(1..LINK_PAYLOAD_MAX-2) -> -: the
+                                       bytes into the map RAM buffer that is not active, from
+                                       byte `offset` on (MAP_ADDR_LO/HI, then MAP_DATA per
+                                       byte); offset + count <= the map's 8 KiB, else
+                                       BAD_ADDRESS. Repeating it writes the same bytes again,
+                                       so a retry is harmless */
 #define LINK_CMD_CAM_READ 0x20u     /* sensor reg -> value */
 #define LINK_CMD_CAM_WRITE 0x21u    /* sensor reg value -> - */
 #define LINK_CMD_PARAM_COMMIT 0x30u /* (addr value) pairs, shadowed registers only, 1..16 pairs

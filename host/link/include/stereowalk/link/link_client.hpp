@@ -94,6 +94,9 @@ class LinkClient {
   void write_register(std::uint8_t address, std::uint8_t value);
   std::vector<std::uint8_t> read_block(std::uint8_t address, std::uint8_t count);
   void write_block(std::uint8_t address, std::span<const std::uint8_t> values);
+  // Bytes into the FPGA's map RAM (the buffer not active) from byte `offset` on, in requests of
+  // up to LINK_PAYLOAD_MAX - 2 bytes.
+  void write_map(std::uint16_t offset, std::span<const std::uint8_t> bytes);
   std::uint8_t read_camera(std::uint8_t sensor, std::uint8_t reg);
   void write_camera(std::uint8_t sensor, std::uint8_t reg, std::uint8_t value);
   // The set as one atomic commit; returns FRAME_COUNT when it was written.
