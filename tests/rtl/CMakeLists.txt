@@ -111,3 +111,28 @@ foreach(_bt656 "test_bt656_formatter;352;288;${STEREOWALK_WINDOW};2048"
     STEREOWALK_TB_HEIGHT=${_height} STEREOWALK_TB_WINDOW=${_window}
     STEREOWALK_TB_FIFO_DEPTH=${_depth})
 endforeach()
+
+# ---- The rectifier (test_rectifier, test_rectifier_band8) ---------------------------------------
+# stereo_rectifier on its own at 64x40 with the default band (16 line buffers) and with 8, against
+# hls::rectify; the sizes are -G parameters and STEREOWALK_TB_* definitions of one testbench.
+# (No LutFile: the module has no rsqrt table.)
+set(_rtl_rectifier_args ${_rtl_verilator_args})
+list(FILTER _rtl_rectifier_args EXCLUDE REGEX "^-GLutFile=")
+function(stereowalk_rtl_rectifier_test name width height band)
+  stereowalk_verilated_library(${name}_model -O1)  # small frames: compile time over speed
+  verilate(${name}_model
+    PREFIX Vstereo_rectifier
+    TOP_MODULE stereo_rectifier
+    SOURCES ${STEREOWALK_RTL_DIR}/lint.vlt ${STEREOWALK_RTL_DIR}/stereo_rectifier.sv
+    INCLUDE_DIRS ${STEREOWALK_HW_TABLES_DIR}
+    VERILATOR_ARGS ${_rtl_rectifier_args} -GWidth=${width} -GHeight=${height}
+                   -GBandRows=${band})
+  add_executable(${name} test_rectifier.cpp)
+  target_link_libraries(${name} PRIVATE ${name}_model stereowalk_hls GTest::gtest_main
+    stereowalk_test_warnings)
+  target_compile_definitions(${name} PRIVATE STEREOWALK_TB_WIDTH=${width}
+    STEREOWALK_TB_HEIGHT=${height} STEREOWALK_TB_BAND_ROWS=${band})
+  gtest_discover_tests(${name} TEST_PREFIX "rtl.${name}." DISCOVERY_TIMEOUT 60)
+endfunction()
+stereowalk_rtl_rectifier_test(test_rectifier 64 40 16)
+stereowalk_rtl_rectifier_test(test_rectifier_band8 64 40 8)
