@@ -667,7 +667,9 @@ TEST(RtlRectifier, RandomMix) {
       case 1: bench.frame(l, r, enable, 0, 0, 0, row(rng) * kWidth + col(rng)); break;
       case 2:
         if (enable) {
-          bench.frame(l, r, enable, 2 + static_cast<int>(rng() % 2), row(rng), col(rng));
+          // (A pixel beyond Width after the last line's end is garbage after a whole frame.)
+          const int cut = 2 + static_cast<int>(rng() % 2);
+          bench.frame(l, r, enable, cut, std::min(row(rng), kHeight - 1 - (cut == 3)), col(rng));
           break;
         }
         [[fallthrough]];
