@@ -68,7 +68,8 @@ if(STEREOWALK_RTL)
 endif()
 
 # Every module of the engine (rtl/stereo_engine.sv and below), in dependency order, with the
-# generated register block: for the co-simulation (sim/cosim) and the RTL tests.
+# generated register block: for the co-simulation (sim/cosim) and the RTL tests. stereo_rectifier
+# is listed but not instantiated yet (issue 8): Verilator drops it from the engine's model.
 set(STEREOWALK_ENGINE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_reset_sync.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_mcu_bus.sv
@@ -84,5 +85,6 @@ set(STEREOWALK_ENGINE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_peak_search.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_core.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_bt656_formatter.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_rectifier.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_engine.sv
   CACHE INTERNAL "The engine's RTL sources")

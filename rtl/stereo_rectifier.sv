@@ -9,51 +9,59 @@
 //
 // Frames. enable_i is sampled with each frame's first pixel.
 // - Pass-through frames (enable_i = 0): out_* = cam_* and cam_ready_o = out_ready_i,
-//   combinationally, until a frame start with enable_i = 1; the idle pixels between such frames
-//   pass too (the engine then behaves exactly as without the rectifier). After a rectified
-//   frame, the first pass-through frame start waits (cam_ready_o = 0) until its output is done.
-// - Rectified frames (enable_i = 1): each camera pixel (x, r) is written into the band, line
-//   buffer r mod BandRows of its camera; output row y is issued once input rows 0 ..
-//   min(y + Reach, Height - 1) are complete, and input row r is written only while
-//   r <= rd_y + Reach + 1 (rd_y: output rows whose pixels have all read the band), else
-//   cam_ready_o = 0. So output row y is computed while input row y + Reach + 1 comes in: a sensor
-//   that cannot wait needs Reach + 1 lines of vertical blanking (the band's throughput rule).
-//   A new frame's first pixel is taken only once the previous rectified frame's last output
-//   pixel has left (cam_ready_o = 0 until then, whatever is presented). Between rectified
-//   frames, valid pixels without a frame start are taken and dropped.
+//   combinationally, from that frame start to the next frame start with enable_i = 1 (which
+//   the rectifier takes itself); the idle pixels between such frames pass too, so the engine
+//   behaves exactly as without the rectifier. Reset starts in this mode.
+// - Rectified frames (enable_i = 1): camera pixel (x, r) is written into line buffer
+//   r mod BandRows of its camera's band. Input row r is taken only while
+//   r <= rd_y + Reach + 1 (rd_y: output rows all of whose pixels have read the band), else
+//   cam_ready_o = 0; output pixel (x, y) reads the band once input rows 0 .. min(y + Reach,
+//   Height - 1) are complete. So output row y is read while input row y + Reach + 1 is written:
+//   a camera that sends a pixel per clock is held only when it is ahead of the output, and a
+//   sensor that cannot wait needs Reach + 1 lines of vertical blanking (after its last line the
+//   output still has Reach + 1 rows to produce; the band's throughput rule).
+// - A frame's first pixel (either kind) is taken only once the previous rectified frame's last
+//   output pixel has left: until then cam_ready_o = 0, whatever is presented. Between frames,
+//   valid pixels without a frame start are taken and dropped (unless in pass-through mode).
 // - Geometry (rectified frames): a frame start while the frame is incomplete, a line start
 //   before Width pixels or after the last line, a pixel beyond Width drop the frame: nothing
 //   more of it leaves (an output frame already started simply stops), sync_lost_o pulses (one
-//   clock, registered) and nothing is accepted until the next frame start. A breaking frame
-//   start is not taken in the clock that breaks the frame (cam_ready_o = 0); the next clock the
-//   rectifier is idle and takes it. abandon_i drops a rectified frame likewise (cam_ready_o = 0
-//   while it is high, no sync_lost_o); in pass-through mode it does nothing (stereo_input_sync
-//   gets the same soft reset).
-// - Output: one pixel per clock while out_ready_i, any out_ready_i pattern (the whole pipeline
-//   stalls with the output register). Latency: a pixel issued at a rising edge is in the output
-//   register 6 edges later; the first pixel of a frame is issued at the edge after input row
-//   min(Reach, Height - 1) completes (7 clocks from that row's last pixel to out_valid_o).
+//   clock, registered) and nothing is accepted until the next frame start. The offending pixel
+//   is taken and dropped, except a frame start: in the clock it breaks the frame cam_ready_o is
+//   0, and at the next clock the rectifier is idle and takes it. abandon_i drops a rectified
+//   frame likewise (cam_ready_o = 0 while it is high, no sync_lost_o); in pass-through mode it
+//   does nothing (stereo_input_sync gets the same soft reset).
+//
+// Output and stalls: one pixel per clock while out_ready_i, any out_ready_i pattern. Stages 4
+// to 6 advance when the output register is empty or taken; stages 0 to 3 advance with them
+// unless the pixel in stage 3 waits for its input rows (then a bubble enters stage 4). The
+// source coordinates need only the map, so they run up to 3 pixels ahead of the band reads.
+// Latency: a band read (stage 3) reaches the output register 3 edges later; a frame's first
+// pixel is on out_* 3 edges after the edge that writes the last pixel of input row
+// min(Reach, Height - 1), and at least 6 edges after the frame start.
 //
 // Map RAM (map_*): byte map_addr_i = (gy * 32 + gx) * 8 + k holds byte k of node (gx, gy):
 // left sx (k = 0, 1), left sy, right sx, right sy, int16 little endian (rect_map_address).
 // Writes go to the back buffer (the one not active); nodes outside the grid are not stored.
-// Four banks by (gx, gy) parity, 64-bit words with byte writes, both buffers in each bank: the
-// 4 nodes of a cell are read in one clock. map_swap_i sets map_swap_pending_o; the next frame
-// start that is taken (rectified or pass-through) swaps active and back and clears it (a
-// request in that same clock counts for the frame start after). A rectified frame starts only
-// when the output side is idle, so the active buffer never changes while a frame reads it:
-// every pixel of a frame reads the buffer active at its first pixel. Reads (active buffer)
-// and writes (back buffer) never meet at one address. A write in the clock of a swap goes to
-// the buffer that becomes active there, before the frame's first read. Reset: buffer 0 active,
-// no swap pending; map contents are undefined until written (no reset).
+// Four banks by (gx, gy) parity, 64-bit words with byte writes, both buffers in each bank
+// ({buffer, gy >> 1, gx >> 1}): the 4 nodes of a cell are read in one clock. map_swap_i sets
+// map_swap_pending_o; the next frame start that is taken (rectified or pass-through) swaps
+// active and back and clears it (a request in that same clock counts for the frame start
+// after). Frame starts are taken only when no rectified frame is in flight, so every pixel of
+// a frame reads the buffer that was active at its first pixel, and writes while frames run
+// (to the back buffer) never change a frame. Reads (active buffer) and writes (back buffer)
+// never meet at one address, so read-first or write-first does not matter. A write in the
+// clock of a swap goes to the buffer that becomes active there, before the frame's first map
+// read. Reset: buffer 0 active, no swap pending; the contents are undefined until written
+// (no reset): write a whole grid into the back buffer before a frame rectifies through it.
 //
 // Band RAM: per camera four banks by (column, row) parity, address {x >> 1, (r mod BandRows)
 // >> 1}: the 2x2 pixels of a sample are read in one clock (when a column or row clamps, both of
-// its pixels come from one bank). The write rule keeps writes out of the rows any pixel not
-// yet sampled can read, so a read never meets a write at one address (read-first or
-// write-first gives the same results). Data RAMs and pipeline data registers have no reset.
+// its pixels come from one bank). The write rule keeps writes out of the rows that any pixel not
+// yet sampled can read, so a read never meets a write at one address: read-first or
+// write-first gives the same results. Data RAMs and pipeline data registers have no reset.
 //
-// Pipeline (all stages advance together when the output register is free or taken):
+// Pipeline:
 //   0 issue (x, y): map banks read         3 source coordinate: clamps, band banks read
 //   1 rect_source's top/bottom rows         4 rect_sample's top/bottom rows
 //   2 rect_source's vertical interpolation  5 rect_sample's vertical interpolation

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Lints the RTL: `verilator --lint-only -Wall` on every rtl/*.sv and on the generated register
 # block stereo_regs.sv (each file's module as the top, its submodules found in rtl/ and the
-# generated dir), then Yosys generic synthesis of stereo_pixel_finish, stereo_regs and
-# stereo_mcu_bus. Exits non-zero on any warning or error of either tool.
+# generated dir), then Yosys generic synthesis of stereo_pixel_finish, stereo_regs,
+# stereo_mcu_bus, the engine and the rectifier (not in the engine yet) at reduced sizes. Exits
+# non-zero on any warning or error of either tool.
 # Usage: scripts/lint.sh [GENERATED_DIR]
 #   GENERATED_DIR holds stereo_fixed_point.vh, stereo_rsqrt_lut.memh, stereo_regs.vh and
 #   stereo_regs.sv (the build's rtl/generated; default build/release/rtl/generated, configured
@@ -27,12 +28,15 @@ done
 
 # Yosys reads $readmemh paths relative to its working directory: run it in the generated dir.
 # The whole engine is synthesized at a reduced size (the full one is scripts/synth.sh's job).
-synth_tops=(stereo_pixel_finish stereo_regs stereo_mcu_bus stereo_engine)
+synth_tops=(stereo_pixel_finish stereo_regs stereo_mcu_bus stereo_engine stereo_rectifier)
 script="read_verilog -sv -I$gen ${sources[*]}; design -save read"
 for top in "${synth_tops[@]}"; do
   script+="; design -load read"
   if [ "$top" = stereo_engine ]; then
     script+="; chparam -set Width 24 -set Height 12 -set NumUnits 2 -set FifoDepth 16 stereo_engine"
+  fi
+  if [ "$top" = stereo_rectifier ]; then
+    script+="; chparam -set Width 40 -set Height 24 -set BandRows 8 stereo_rectifier"
   fi
   script+="; synth -top $top"
 done

@@ -297,6 +297,8 @@ class Bench {
   std::uint64_t last_frame_span() const { return last_span_; }
   // Clocks from the last frame start taken to its first output pixel's transfer.
   std::uint64_t first_out_latency() const { return first_out_latency_; }
+  // Clocks from the camera pixel taken before the last frame start to that frame start.
+  std::uint64_t last_fs_wait() const { return fs_wait_; }
   Vstereo_rectifier& io() { return sim_.io(); }
 
  private:
@@ -414,6 +416,7 @@ class Bench {
             << "cycle " << cycles_ << ": a frame start taken before the previous frame's output";
       }
       pass_mode_ = !b->enable;
+      fs_wait_ = cycles_ - last_take_cycle_;
       fs_cycle_ = cycles_;
       if (pending_) active_ = 1 - active_;
       pending_ = false;
@@ -452,7 +455,10 @@ class Bench {
           last_span_ = cycles_ - first_out_cycle_ + 1;
       }
     }
-    if (cam_take) cam_.pop_front();
+    if (cam_take) {
+      cam_.pop_front();
+      last_take_cycle_ = cycles_;
+    }
     return moved;
   }
 
@@ -472,7 +478,7 @@ class Bench {
   int pass_errors_ = 0;
   int sync_lost_ = 0, breaks_ = 0;
   std::uint64_t cycles_ = 0, first_out_cycle_ = 0, last_span_ = 0, fs_cycle_ = 0;
-  std::uint64_t first_out_latency_ = 0;
+  std::uint64_t first_out_latency_ = 0, fs_wait_ = 0, last_take_cycle_ = 0;
 };
 
 // Loads `m` into the back buffer and makes it active with a pass-through frame start (the
@@ -617,6 +623,11 @@ TEST(RtlRectifier, OnePixelPerClock) {
             << " clocks after the frame start (rows 0.." << kReach << " take "
             << (kReach + 1) * kWidth << ")\n";
   EXPECT_EQ(bench.first_out_latency(), static_cast<std::uint64_t>((kReach + 1) * kWidth + 3));
+  // The second frame's start waits for the first frame's output: Reach + 1 rows after its last
+  // pixel in, and the pipeline (the sensor's vertical blanking, if it cannot wait).
+  std::cout << "next frame start taken " << bench.last_fs_wait()
+            << " clocks after the last pixel of the frame before\n";
+  EXPECT_EQ(bench.last_fs_wait(), static_cast<std::uint64_t>((kReach + 1) * kWidth + 4));
 }
 
 // The camera runs ahead of a slow output: it is held by the band (cam_ready_o), and rows it
