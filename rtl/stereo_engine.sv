@@ -1,13 +1,17 @@
 // The stereo FPGA: camera input, block-matching datapath, register block on the
 // microcontroller bus, and the BT.656-style video output (docs/video-format.md).
 //
-//   cam_*   -> stereo_input_sync -> stereo_core -> stereo_bt656_formatter -> video_*
+//   cam_*   -> stereo_rectifier -> stereo_input_sync -> stereo_core -> stereo_bt656_formatter
+//           -> video_*
 //   mcu_*  <-> stereo_mcu_bus <-> stereo_regs (generated from regmap/stereo_regs.toml)
+//                             \-> the rectifier's map RAM (MAP_ADDR_LO/HI, MAP_DATA)
 //
 // Shadowed parameters: the register block holds what the microcontroller wrote; at each frame
 // start the set is checked (every field in its range, DISP_MAX >= DISP_MIN + 2) and becomes
 // the frame's set, or, if inconsistent, the previous set stays and STATUS.PARAMS_REJECTED is
 // set. The core keeps one set per frame tag, so a write in mid-frame never reaches that frame.
+// The frame start is the camera's: the first pixel the rectifier takes (a rectified frame
+// reaches the matcher reach + 1 rows later; its set waits in cam_set_*_q meanwhile).
 // Reset: rst_ni asserts asynchronously and releases synchronously (stereo_reset_sync); the
 // engine then waits for the next frame start. STATUS sticky bits clear on CTRL.SOFT_RESET.
 module stereo_engine (
@@ -36,6 +40,7 @@ module stereo_engine (
   parameter integer Window = 7;
   parameter integer NumUnits = 64;
   parameter integer FifoDepth = 2048;
+  parameter integer BandRows = STEREO_RECT_DEFAULT_BAND_ROWS;  // the rectifier's line buffers
   parameter LutFile = "stereo_rsqrt_lut.memh";
   localparam integer Passes = STEREO_MAX_DISPARITIES / NumUnits;
   localparam integer PassBits = (Passes > 1) ? $clog2(Passes) : 1;
@@ -114,6 +119,13 @@ module stereo_engine (
   logic [15:0] frames_done_q;
   logic [7:0]  frame_count_lo;
   logic [7:0]  frame_count_hi_q;
+  logic        reg_rect_enable;
+  logic        map_swap;
+  logic        map_swap_pending;
+  logic        map_active;
+  logic [7:0]  reg_map_addr_lo;
+  logic [4:0]  reg_map_addr_hi;
+  logic [7:0]  reg_map_data;
 
   stereo_regs u_regs (
     .clk_i                   (clk_i),
@@ -144,8 +156,34 @@ module stereo_engine (
     .frame_count_hi_i        (frame_count_hi_q),
     .window_i                (8'(Window)),
     .num_units_i             (8'(NumUnits)),
-    .scratch_o               (reg_scratch)
+    .scratch_o               (reg_scratch),
+    .rect_ctrl_enable_o        (reg_rect_enable),
+    .map_ctrl_swap_o           (map_swap),
+    .rect_status_swap_pending_i(map_swap_pending),
+    .rect_status_active_map_i  (map_active),
+    .rect_band_rows_i          (8'(BandRows)),
+    .map_addr_lo_o             (reg_map_addr_lo),
+    .map_addr_hi_o             (reg_map_addr_hi),
+    .map_data_o                (reg_map_data)
   );
+
+  // The map pointer: a write to MAP_ADDR_LO or _HI sets it to the address both now hold (the
+  // byte being written and the other register), each MAP_DATA write stores its byte there (in
+  // the buffer not active) and advances it. As board::FpgaRegisters does.
+  logic [12:0] map_ptr_q;
+  logic        map_wr;
+  assign map_wr = bus_wr && bus_addr == STEREO_MAP_DATA_ADDR;
+  always_ff @(posedge clk_i or negedge rst_n) begin
+    if (!rst_n) begin
+      map_ptr_q <= '0;
+    end else if (bus_wr && bus_addr == STEREO_MAP_ADDR_LO_ADDR) begin
+      map_ptr_q <= {reg_map_addr_hi, bus_wdata};
+    end else if (bus_wr && bus_addr == STEREO_MAP_ADDR_HI_ADDR) begin
+      map_ptr_q <= {bus_wdata[4:0], reg_map_addr_lo};
+    end else if (map_wr) begin
+      map_ptr_q <= map_ptr_q + 13'd1;
+    end
+  end
 
   // FRAME_COUNT: reading LO latches HI from the same instant, and LO holds that instant's value
   // while the read strobe lasts, so a 16-bit read is consistent.
@@ -180,6 +218,47 @@ module stereo_engine (
   logic                flush;
   logic                sync_lost;
 
+  // ---- Rectifier (stage 0): camera pixels in, rectified (or passed-through) pixels out ----------
+  logic       rect_valid;
+  logic       rect_frame_start;
+  logic       rect_line_start;
+  logic [7:0] rect_left;
+  logic [7:0] rect_right;
+  logic       rect_ready;
+  logic       rect_sync_lost;
+  logic       frame_rect_enable;  // the camera's frame's RECT_CTRL.ENABLE, at its first pixel
+  logic       sync_in_frame;
+
+  stereo_rectifier #(
+    .Width   (Width),
+    .Height  (Height),
+    .BandRows(BandRows)
+  ) u_rectifier (
+    .clk_i             (clk_i),
+    .rst_ni            (rst_n),
+    .enable_i          (frame_rect_enable),
+    .abandon_i         (ctrl_soft_reset),
+    .cam_valid_i       (cam_valid_i),
+    .cam_frame_start_i (cam_frame_start_i),
+    .cam_line_start_i  (cam_line_start_i),
+    .cam_left_i        (cam_left_i),
+    .cam_right_i       (cam_right_i),
+    .cam_ready_o       (cam_ready_o),
+    .out_valid_o       (rect_valid),
+    .out_frame_start_o (rect_frame_start),
+    .out_line_start_o  (rect_line_start),
+    .out_left_o        (rect_left),
+    .out_right_o       (rect_right),
+    .out_ready_i       (rect_ready),
+    .map_wr_i          (map_wr),
+    .map_addr_i        (map_ptr_q),
+    .map_wdata_i       (bus_wdata),
+    .map_swap_i        (map_swap),
+    .map_swap_pending_o(map_swap_pending),
+    .map_active_o      (map_active),
+    .sync_lost_o       (rect_sync_lost)
+  );
+
   stereo_input_sync #(
     .Width (Width),
     .Height(Height),
@@ -189,12 +268,12 @@ module stereo_engine (
     .rst_ni           (rst_n),
     .enable_i         (ctrl_enable),
     .soft_reset_i     (ctrl_soft_reset),
-    .cam_valid_i      (cam_valid_i),
-    .cam_frame_start_i(cam_frame_start_i),
-    .cam_line_start_i (cam_line_start_i),
-    .cam_left_i       (cam_left_i),
-    .cam_right_i      (cam_right_i),
-    .cam_ready_o      (cam_ready_o),
+    .cam_valid_i      (rect_valid),
+    .cam_frame_start_i(rect_frame_start),
+    .cam_line_start_i (rect_line_start),
+    .cam_left_i       (rect_left),
+    .cam_right_i      (rect_right),
+    .cam_ready_o      (rect_ready),
     .el_valid_o       (el_valid),
     .el_x_o           (el_x),
     .el_y_o           (el_y),
@@ -207,11 +286,17 @@ module stereo_engine (
     .frame_start_o    (frame_start),
     .frame_done_o     (frame_done),
     .flush_o          (flush),
-    .in_frame_o       (in_frame),
+    .in_frame_o       (sync_in_frame),
     .sync_lost_o      (sync_lost)
   );
 
   // ---- The frame's parameter set ----------------------------------------------------------------
+  // Taken when the camera's first pixel of a frame is (the rectifier's input), as
+  // board::FpgaRegisters::frame_start; held in cam_set_*_q until the frame reaches the core
+  // (at once when it passes through, reach + 1 rows later when it is rectified: the rectifier
+  // takes no new frame before the last one is out, so one set in waiting is enough).
+  logic       cam_frame_taken;
+  logic       frame_taken;  // ... while CTRL.ENABLE: the engine takes the frame
   logic [5:0] act_disp_min_q;
   logic [5:0] act_disp_max_q;
   logic [7:0] act_texture_min_q;
@@ -219,6 +304,7 @@ module stereo_engine (
   logic [7:0] act_ambiguity_min_q;
   logic [7:0] act_reliability_min_q;
   logic [1:0] act_output_mode_q;
+  logic       act_rect_enable_q;
   logic       params_ok;
   logic       params_take;  // the frame start takes the shadowed set: not held, and consistent
   logic [5:0] frame_disp_min;
@@ -228,6 +314,17 @@ module stereo_engine (
   logic [7:0] frame_ambiguity_min;
   logic [7:0] frame_reliability_min;
   logic [1:0] frame_output_mode;
+  logic [5:0] cam_set_disp_min_q;
+  logic [5:0] cam_set_disp_max_q;
+  logic [7:0] cam_set_texture_min_q;
+  logic [7:0] cam_set_score_min_q;
+  logic [7:0] cam_set_ambiguity_min_q;
+  logic [7:0] cam_set_reliability_min_q;
+  logic [1:0] cam_set_output_mode_q;
+  logic [6:0] cam_set_status_q;  // STATUS as the frame started: its header's
+
+  assign cam_frame_taken = cam_valid_i && cam_ready_o && cam_frame_start_i;
+  assign frame_taken     = cam_frame_taken && ctrl_enable;
 
   // The ranges are the register map's (the 8-bit thresholds use their full range).
   function automatic logic in_range(input logic [7:0] value, input logic [7:0] lo,
@@ -241,7 +338,7 @@ module stereo_engine (
                      && {1'b0, reg_disp_max} >= {1'b0, reg_disp_min} + 7'(STEREO_DISP_RANGE_MIN_GAP);
   // CTRL.PARAM_HOLD: the firmware writes a set over several bus cycles; no frame start in between
   // may take half of it.
-  assign params_commit = frame_start && !ctrl_param_hold;
+  assign params_commit = frame_taken && !ctrl_param_hold;
   assign params_take   = params_ok && !ctrl_param_hold;
   assign frame_disp_min        = params_take ? reg_disp_min : act_disp_min_q;
   assign frame_disp_max        = params_take ? reg_disp_max : act_disp_max_q;
@@ -250,6 +347,9 @@ module stereo_engine (
   assign frame_ambiguity_min   = params_take ? reg_ambiguity_min : act_ambiguity_min_q;
   assign frame_reliability_min = params_take ? reg_reliability_min : act_reliability_min_q;
   assign frame_output_mode     = params_take ? reg_output_mode : act_output_mode_q;
+  // The rectifier samples it with the frame's first pixel; a frame the engine does not take
+  // keeps the last set's (its output goes nowhere).
+  assign frame_rect_enable = (ctrl_enable && params_take) ? reg_rect_enable : act_rect_enable_q;
 
   always_ff @(posedge clk_i or negedge rst_n) begin
     if (!rst_n) begin
@@ -260,7 +360,8 @@ module stereo_engine (
       act_ambiguity_min_q   <= STEREO_AMBIGUITY_MIN_RESET;
       act_reliability_min_q <= STEREO_RELIABILITY_MIN_RESET;
       act_output_mode_q     <= STEREO_OUTPUT_MODE_RESET;
-    end else if (frame_start) begin
+      act_rect_enable_q     <= STEREO_RECT_CTRL_ENABLE_RESET;
+    end else if (frame_taken) begin
       act_disp_min_q        <= frame_disp_min;
       act_disp_max_q        <= frame_disp_max;
       act_texture_min_q     <= frame_texture_min;
@@ -268,13 +369,52 @@ module stereo_engine (
       act_ambiguity_min_q   <= frame_ambiguity_min;
       act_reliability_min_q <= frame_reliability_min;
       act_output_mode_q     <= frame_output_mode;
+      act_rect_enable_q     <= frame_rect_enable;
     end
   end
+
+  // The set of the frame the camera is sending, until the core and the formatter take it.
+  logic [6:0] status_byte;
+  always_ff @(posedge clk_i or negedge rst_n) begin
+    if (!rst_n) begin
+      cam_set_disp_min_q        <= STEREO_DISP_MIN_RESET;
+      cam_set_disp_max_q        <= STEREO_DISP_MAX_RESET;
+      cam_set_texture_min_q     <= STEREO_TEXTURE_MIN_RESET;
+      cam_set_score_min_q       <= STEREO_SCORE_MIN_RESET;
+      cam_set_ambiguity_min_q   <= STEREO_AMBIGUITY_MIN_RESET;
+      cam_set_reliability_min_q <= STEREO_RELIABILITY_MIN_RESET;
+      cam_set_output_mode_q     <= STEREO_OUTPUT_MODE_RESET;
+      cam_set_status_q          <= '0;
+    end else if (frame_taken) begin
+      cam_set_disp_min_q        <= frame_disp_min;
+      cam_set_disp_max_q        <= frame_disp_max;
+      cam_set_texture_min_q     <= frame_texture_min;
+      cam_set_score_min_q       <= frame_score_min;
+      cam_set_ambiguity_min_q   <= frame_ambiguity_min;
+      cam_set_reliability_min_q <= frame_reliability_min;
+      cam_set_output_mode_q     <= frame_output_mode;
+      // STATUS before this commit, with IN_FRAME: what the model engine puts in the header.
+      cam_set_status_q          <= status_byte | 7'(1);
+    end
+  end
+
+  // STATUS.IN_FRAME: from the frame start on, also while a rectified frame is still filling
+  // the band (before it reaches the input synchronizer).
+  logic rect_filling_q;
+  always_ff @(posedge clk_i or negedge rst_n) begin
+    if (!rst_n) begin
+      rect_filling_q <= 1'b0;
+    end else if (frame_taken && frame_rect_enable) begin
+      rect_filling_q <= 1'b1;
+    end else if (frame_start || rect_sync_lost || ctrl_soft_reset) begin
+      rect_filling_q <= 1'b0;
+    end
+  end
+  assign in_frame = sync_in_frame || rect_filling_q;
 
   // ---- Status and counters ----------------------------------------------------------------------
   logic        formatter_overflow;
   logic [15:0] frames_started_q;
-  logic [6:0]  status_byte;
 
   always_ff @(posedge clk_i or negedge rst_n) begin
     if (!rst_n) begin
@@ -290,7 +430,7 @@ module stereo_engine (
         params_rejected_q <= 1'b0;
       end else begin
         if (formatter_overflow) overflow_q <= 1'b1;
-        if (sync_lost) sync_lost_q <= 1'b1;
+        if (sync_lost || rect_sync_lost) sync_lost_q <= 1'b1;
         if (params_commit && !params_ok) params_rejected_q <= 1'b1;
       end
       if (frame_done) frames_done_q <= frames_done_q + 16'd1;
@@ -325,13 +465,13 @@ module stereo_engine (
     .el_left_i        (el_left),
     .el_right_i       (el_right),
     .params_write_i   (frame_start),
-    .mode_i           (frame_output_mode),
-    .disp_min_i       (DB'(frame_disp_min)),
-    .disp_max_i       (DB'(frame_disp_max)),
-    .texture_min_i    (frame_texture_min),
-    .score_min_i      (frame_score_min),
-    .ambiguity_min_i  (frame_ambiguity_min),
-    .reliability_min_i(frame_reliability_min),
+    .mode_i           (cam_set_output_mode_q),
+    .disp_min_i       (DB'(cam_set_disp_min_q)),
+    .disp_max_i       (DB'(cam_set_disp_max_q)),
+    .texture_min_i    (cam_set_texture_min_q),
+    .score_min_i      (cam_set_score_min_q),
+    .ambiguity_min_i  (cam_set_ambiguity_min_q),
+    .reliability_min_i(cam_set_reliability_min_q),
     .result_valid_o   (result_valid),
     .result_o         (result)
   );
@@ -350,14 +490,14 @@ module stereo_engine (
     .flush_i          (flush),
     .frame_start_i    (frame_start),
     .frame_number_i   (frames_started_q),
-    .status_i         (status_byte),
-    .mode_i           (frame_output_mode),
-    .disp_min_i       (frame_disp_min),
-    .disp_max_i       (frame_disp_max),
-    .texture_min_i    (frame_texture_min),
-    .score_min_i      (frame_score_min),
-    .ambiguity_min_i  (frame_ambiguity_min),
-    .reliability_min_i(frame_reliability_min),
+    .status_i         (cam_set_status_q),
+    .mode_i           (cam_set_output_mode_q),
+    .disp_min_i       (cam_set_disp_min_q),
+    .disp_max_i       (cam_set_disp_max_q),
+    .texture_min_i    (cam_set_texture_min_q),
+    .score_min_i      (cam_set_score_min_q),
+    .ambiguity_min_i  (cam_set_ambiguity_min_q),
+    .reliability_min_i(cam_set_reliability_min_q),
     .result_valid_i   (result_valid),
     .result_i         (result),
     .video_valid_o    (video_valid_o),
@@ -366,7 +506,8 @@ module stereo_engine (
     .busy_o           (formatter_busy)
   );
 
-  // SCRATCH is only for bus tests; the formatter's busy flag is for debug probes.
+  // SCRATCH is only for bus tests; the formatter's busy flag is for debug probes; MAP_DATA's
+  // stored byte is the bus's readback (the map RAM took it from bus_wdata).
   logic unused_engine;
-  assign unused_engine = ^{reg_scratch, formatter_busy};
+  assign unused_engine = ^{reg_scratch, formatter_busy, reg_map_data};
 endmodule

@@ -54,7 +54,7 @@ target_include_directories(stereowalk_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(stereowalk_cosim
   PUBLIC stereowalk_cosim_types
   PRIVATE stereowalk_engine_rtl stereowalk_cosim_bus stereowalk_regmap stereowalk_fpga_registers
-          stereowalk_warnings)
+          stereowalk_rectification stereowalk_warnings)
 target_compile_definitions(stereowalk_cosim PRIVATE
   STEREOWALK_ENGINE_WIDTH=${STEREOWALK_ENGINE_WIDTH}
   STEREOWALK_ENGINE_HEIGHT=${STEREOWALK_ENGINE_HEIGHT}

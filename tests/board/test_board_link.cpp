@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/rectify_maps.hpp"
 #include "../common/test_seed.hpp"
 #include "stereowalk/board/board.hpp"
 #include "stereowalk/board/fpga_registers.hpp"
@@ -30,6 +31,7 @@ namespace hls = stereowalk::hls;
 namespace link = stereowalk::link;
 namespace rm = stereowalk::regmap;
 namespace cam = stereowalk::regmap::camera;
+using stereowalk::test::smooth_grid;
 using stereowalk::test::test_seed;
 
 cosim::FramePair rendered(std::uint64_t seed) {
@@ -177,21 +179,6 @@ TEST_P(BoardLink, GarbageOnTheLineChangesNothing) {
   const link::LinkStatus s = client.status();
   EXPECT_GE(s.crc_errors + s.framing_errors, 2);
   EXPECT_EQ(client.counters().timeouts, 0);
-}
-
-// A barrel-like map with a row shift: sources up to a few pixels away, within the band.
-hls::RectifyGrid smooth_grid(int width, int height, double bend, double shift_y) {
-  hls::RectifyGrid g = hls::RectifyGrid::identity(width, height);
-  for (int gy = 0; gy < g.rows; ++gy)
-    for (int gx = 0; gx < g.columns; ++gx) {
-      const double x = gx * hls::kRectGridStep, y = gy * hls::kRectGridStep;
-      const double nx = (x - width / 2.0) / (width / 2.0), ny = (y - height / 2.0) / (height / 2.0);
-      const double r2 = nx * nx + ny * ny;
-      const auto n = static_cast<std::size_t>(gy * g.columns + gx);
-      g.source_x[n] = static_cast<std::int16_t>(std::lround((x + bend * nx * r2) * 64));
-      g.source_y[n] = static_cast<std::int16_t>(std::lround((y + bend * ny * r2 + shift_y) * 64));
-    }
-  return g;
 }
 
 // The rectification map goes through the link (MAP_WRITE via the firmware) into the buffer that

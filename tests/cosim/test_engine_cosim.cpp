@@ -2,7 +2,8 @@
 // bus and video stream, decoded by the host's decoder, against the model on every pixel:
 // rendered scenes, Middlebury pairs cropped/padded to the engine's size, noise, black, white and
 // saturated frames, random camera stalls, a reset in mid-frame, a parameter change in mid-frame,
-// the other output modes, and the registers as the microcontroller reads them.
+// the other output modes, the registers as the microcontroller reads them, and rectified
+// frames (maps written over the bus, also while frames run; the identity map).
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/rectify_maps.hpp"
 #include "../common/test_seed.hpp"
 #include "stereowalk/cosim/engine_cosim.hpp"
 #include "stereowalk/io/image_io.hpp"
@@ -26,6 +28,7 @@ namespace cosim = stereowalk::cosim;
 namespace hls = stereowalk::hls;
 namespace rm = stereowalk::regmap;
 using Image = stereowalk::Plane<std::uint8_t>;
+using stereowalk::test::smooth_grid;
 using stereowalk::test::test_seed;
 
 const cosim::EngineGeometry kGeometry = cosim::engine_geometry();
@@ -244,6 +247,97 @@ TEST(EngineCosim, RegistersReadBackOverTheBus) {
   const int lo = sim.read_register(rm::kFrameCountLo.address);
   const int hi = sim.read_register(rm::kFrameCountHi.address);
   EXPECT_EQ(lo + 256 * hi, 3);
+}
+
+// ---- Rectification ---------------------------------------------------------------------------
+
+hls::StereoRectifyMap bent_map(double bend, double shift_left, double shift_right) {
+  return {smooth_grid(kGeometry.width, kGeometry.height, bend, shift_left),
+          smooth_grid(kGeometry.width, kGeometry.height, 0.8 * bend, shift_right)};
+}
+
+std::vector<cosim::ScheduledWrite> joined(std::vector<cosim::ScheduledWrite> a,
+                                          const std::vector<cosim::ScheduledWrite>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// Rectified frames through the whole engine, every pixel against the model of the rectified
+// images (the co-simulation's mirror knows the map RAM): the camera sends a pixel every clock
+// with short frame blanking, so the rectifier's last rows hold it up, and with random stalls;
+// then in luma mode (the rectified left image itself).
+TEST(EngineCosim, RectifiedFramesBitExactThroughTheBand) {
+  const std::uint64_t seed = test_seed(48);
+  const hls::StereoRectifyMap map = bent_map(-5.0, 2.0, -1.0);
+  const auto frame = rendered(seed);
+  for (const double stall : {0.0, 0.3}) {
+    cosim::CosimOptions o;
+    o.seed = seed;
+    o.stall_prob = stall;
+    o.line_blanking = 0;
+    o.frame_blanking = 16;
+    cosim::EngineCosim sim(o);
+    std::vector<cosim::ScheduledWrite> writes = cosim::map_writes(map);
+    writes.push_back({1, 0, rm::kOutputMode.address, 1});  // frame 2: luma
+    const auto report = sim.run({frame, frame, frame}, writes);
+    expect_clean(report, "rectified, stalls " + std::to_string(stall));
+    ASSERT_EQ(report.frames.size(), 3u);
+    const hls::DisparityFrame raw =
+        hls::compute_disparity(frame.left, frame.right, hls::EngineParams::defaults());
+    EXPECT_NE(report.frames[0].frame.disparity.disparity16, raw.disparity16)
+        << "the frame was not rectified";
+    EXPECT_EQ(report.frames[2].mode, 1);
+    EXPECT_EQ(sim.read_register(rm::kRectStatusActiveMap.address), rm::kRectStatusActiveMap.mask());
+    std::cout << "stalls " << stall << ": frame 0 took " << report.frames[0].cycles()
+              << " cycles from its first pixel to its last word\n";
+  }
+}
+
+// The identity map: the rectified engine is the unrectified one, bit for bit, frame for frame.
+TEST(EngineCosim, IdentityMapGivesTheUnrectifiedEngine) {
+  const std::uint64_t seed = test_seed(49);
+  const auto frame = rendered(seed);
+  cosim::CosimOptions o;
+  o.seed = seed;
+  cosim::EngineCosim plain(o);
+  const auto a = plain.run({frame});
+  cosim::EngineCosim rectified(o);
+  const auto b = rectified.run(
+      {frame}, cosim::map_writes(hls::StereoRectifyMap::identity(kGeometry.width, kGeometry.height)));
+  expect_clean(a, "plain");
+  expect_clean(b, "identity");
+  ASSERT_EQ(a.frames.size(), 1u);
+  ASSERT_EQ(b.frames.size(), 1u);
+  EXPECT_EQ(a.frames[0].frame.disparity.disparity16, b.frames[0].frame.disparity.disparity16);
+  EXPECT_EQ(a.frames[0].frame.disparity.reliability, b.frames[0].frame.disparity.reliability);
+  EXPECT_EQ(a.frames[0].frame.disparity.flags, b.frames[0].frame.disparity.flags);
+}
+
+// A second map written over the bus while frames run on the first (into the back buffer), its
+// swap requested in mid-frame: that frame and the one before keep map A, the next frames take B;
+// then RECT_CTRL.ENABLE off: the last frame passes through. Every frame exact.
+TEST(EngineCosim, MapWrittenWhileFramesRunTakesEffectAtTheNextFrame) {
+  const std::uint64_t seed = test_seed(50);
+  const auto frame = rendered(seed);
+  cosim::CosimOptions o;
+  o.seed = seed;
+  cosim::EngineCosim sim(o);
+  const int mid = kGeometry.width * kGeometry.height / 2;
+  const auto writes = joined(joined(cosim::map_writes(bent_map(-5.0, 0.0, 1.0)),
+                                    cosim::map_writes(bent_map(4.0, -2.0, 0.5), true, 1, 1000)),
+                             {{2, mid, rm::kRectCtrlEnable.address, 0}});
+  const auto report = sim.run({frame, frame, frame, frame}, writes);
+  expect_clean(report, "map while frames run");
+  ASSERT_EQ(report.frames.size(), 4u);
+  const auto& d = [&](int k) -> const hls::DisparityFrame& {
+    return report.frames[static_cast<std::size_t>(k)].frame.disparity;
+  };
+  EXPECT_EQ(d(0).disparity16, d(1).disparity16) << "frame 1 started before map B was complete";
+  EXPECT_NE(d(1).disparity16, d(2).disparity16) << "frame 2 should use map B";
+  EXPECT_EQ(d(3).disparity16,
+            hls::compute_disparity(frame.left, frame.right, hls::EngineParams::defaults())
+                .disparity16)
+      << "frame 3 passes through";
 }
 
 }  // namespace

@@ -41,7 +41,15 @@ module tb_mcu_regs (
   input  logic [7:0] frame_count_hi_i,
   input  logic [7:0] window_i,
   input  logic [7:0] num_units_i,
-  output logic [7:0] scratch_o
+  output logic [7:0] scratch_o,
+  output logic       rect_ctrl_enable_o,
+  output logic       map_ctrl_swap_o,
+  input  logic       rect_status_swap_pending_i,
+  input  logic       rect_status_active_map_i,
+  input  logic [7:0] rect_band_rows_i,
+  output logic [7:0] map_addr_lo_o,
+  output logic [4:0] map_addr_hi_o,
+  output logic [7:0] map_data_o
 );
   // tests/rtl/CMakeLists.txt gives every testbench -GLutFile (for the rsqrt table); unused here.
   // verilator lint_off UNUSEDPARAM
@@ -94,7 +102,15 @@ module tb_mcu_regs (
     .frame_count_hi_i        (frame_count_hi_i),
     .window_i                (window_i),
     .num_units_i             (num_units_i),
-    .scratch_o               (scratch_o)
+    .scratch_o               (scratch_o),
+    .rect_ctrl_enable_o        (rect_ctrl_enable_o),
+    .map_ctrl_swap_o           (map_ctrl_swap_o),
+    .rect_status_swap_pending_i(rect_status_swap_pending_i),
+    .rect_status_active_map_i  (rect_status_active_map_i),
+    .rect_band_rows_i          (rect_band_rows_i),
+    .map_addr_lo_o             (map_addr_lo_o),
+    .map_addr_hi_o             (map_addr_hi_o),
+    .map_data_o                (map_data_o)
   );
 
 endmodule

@@ -62,6 +62,14 @@ CData* field_port(Top& t, const rm::FieldInfo& f) {
       {"window", &t.window_i},
       {"num_units", &t.num_units_i},
       {"scratch", &t.scratch_o},
+      {"rect_ctrl_enable", &t.rect_ctrl_enable_o},
+      {"map_ctrl_swap", &t.map_ctrl_swap_o},
+      {"rect_status_swap_pending", &t.rect_status_swap_pending_i},
+      {"rect_status_active_map", &t.rect_status_active_map_i},
+      {"rect_band_rows", &t.rect_band_rows_i},
+      {"map_addr_lo", &t.map_addr_lo_o},
+      {"map_addr_hi", &t.map_addr_hi_o},
+      {"map_data", &t.map_data_o},
   };
   for (const auto& [k, p] : ports)
     if (k == key) return p;

@@ -93,12 +93,13 @@ void FpgaRegisters::write(std::uint8_t address, std::uint8_t value) {
 }
 
 bool FpgaRegisters::frame_start() {
-  if (!enabled()) return false;
-  in_frame_ = true;
+  // The rectifier swaps at every frame start the camera makes, taken by the engine or not.
   if (swap_pending_) {
     active_map_ = 1 - active_map_;
     swap_pending_ = false;
   }
+  if (!enabled()) return false;
+  in_frame_ = true;
   auto get = [&](const rm::FieldInfo& f) { return field(f.address, f.lsb, f.width); };
   if (get(rm::kCtrlParamHold) != 0) return true;
   pending_ = false;

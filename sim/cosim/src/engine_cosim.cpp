@@ -15,6 +15,7 @@
 #include "Vstereo_engine.h"
 #include "stereowalk/board/fpga_registers.hpp"
 #include "stereowalk/hls/rectify.hpp"
+#include "stereowalk/rectification/rectify_map.hpp"
 #include "stereowalk/cosim/mcu_bus_driver.hpp"
 #include "stereowalk/regmap/stereo_regs.hpp"
 
@@ -36,6 +37,24 @@ std::vector<ScheduledWrite> parameter_writes(const hls::EngineParams& p, int mod
           w(rm::kTextureMin, p.texture_min),     w(rm::kScoreMin, p.score_min),
           w(rm::kAmbiguityMin, p.ambiguity_min), w(rm::kReliabilityMin, p.reliability_min),
           w(rm::kOutputMode, static_cast<unsigned>(mode))};
+}
+
+std::vector<ScheduledWrite> map_writes(const hls::StereoRectifyMap& map, bool enable, int frame,
+                                       int pixel) {
+  std::vector<ScheduledWrite> out;
+  const auto w = [&](std::uint8_t address, unsigned v) {
+    out.push_back({frame, pixel, address, static_cast<std::uint8_t>(v)});
+  };
+  for (int gy = 0; gy < map.left.rows; ++gy) {
+    const auto at = static_cast<unsigned>(hls::rect_map_address(0, gy));
+    w(rm::kMapAddrLo.address, at & 0xFFu);
+    w(rm::kMapAddrHi.address, at >> 8);
+    for (const char byte : rectification::map_row_bytes(map, gy))
+      w(rm::kMapData.address, static_cast<unsigned char>(byte));
+  }
+  w(rm::kMapCtrlSwap.address, rm::kMapCtrlSwap.mask());
+  w(rm::kRectCtrlEnable.address, enable ? rm::kRectCtrlEnable.mask() : 0u);
+  return out;
 }
 
 namespace {

@@ -30,9 +30,9 @@ class FpgaRegisters {
 
   // A frame starts: unless CTRL.PARAM_HOLD is set, the shadowed set becomes the frame's if it
   // is consistent (ranges, DISP_MAX >= DISP_MIN + 2), else STATUS.PARAMS_REJECTED and the
-  // previous set stays (RECT_CTRL.ENABLE is one of the set). A requested map swap happens here
-  // whatever the hold. Returns false when CTRL.ENABLE is 0 (the engine skips the frame, and
-  // nothing changes).
+  // previous set stays (RECT_CTRL.ENABLE is one of the set). A requested map swap happens at
+  // every frame start, whatever the hold and CTRL.ENABLE. Returns false when CTRL.ENABLE is 0
+  // (the engine skips the frame; nothing else changes).
   bool frame_start();
   void frame_done();  // FRAME_COUNT + 1, IN_FRAME clear
   void set_sync_lost() { sync_lost_ = true; }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "stereowalk/cosim/frames.hpp"
+#include "stereowalk/hls/rectify.hpp"
 
 namespace stereowalk::cosim {
 
@@ -68,5 +69,10 @@ class EngineCosim {
 // The register writes that set `params` (and the output mode) before the first frame.
 std::vector<ScheduledWrite> parameter_writes(const hls::EngineParams& params, int mode = 0,
                                              int frame = -1, int pixel = 0);
+// The bus writes that put `map` into the map RAM's back buffer (MAP_ADDR_LO/HI, MAP_DATA per
+// byte, node row by node row), swap it in at the next frame start (MAP_CTRL.SWAP) and set
+// RECT_CTRL.ENABLE: what the firmware's MAP_WRITEs and a parameter commit come to.
+std::vector<ScheduledWrite> map_writes(const hls::StereoRectifyMap& map, bool enable = true,
+                                       int frame = -1, int pixel = 0);
 
 }  // namespace stereowalk::cosim
