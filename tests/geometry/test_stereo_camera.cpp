@@ -3,8 +3,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
+#include <utility>
+
+#include <Eigen/Geometry>
 
 #include <gtest/gtest.h>
 
@@ -99,6 +103,120 @@ TEST_F(StereoCameraFile, BadFilesAreRefusedNamingTheProblem) {
   } catch (const stereowalk::io::IoError& e) {
     EXPECT_NE(std::string(e.what()).find("missing.yaml"), std::string::npos);
   }
+}
+
+// A calibrated camera as `calibrate` writes it: rectified geometry = P1's, baseline from P2.
+geometry::StereoCamera calibrated_camera() {
+  geometry::StereoCamera c;
+  geometry::StereoCalibration cal;
+  cal.left = {201.25, 200.5, 177.125, 141.75, {-0.031, 0.0052, 2.1e-4, -3.3e-4, 1e-5}};
+  cal.right = {199.5, 198.875, 173.0625, 145.5, {-0.029, 0.0049, -1.2e-4, 2.7e-4, 0.0}};
+  cal.rotation = Eigen::AngleAxisd(0.006, Eigen::Vector3d(0.3, -0.5, 0.8).normalized());
+  cal.translation = Eigen::Vector3d(-0.05, 0.0007, -0.0002);
+  cal.rect_left = Eigen::AngleAxisd(0.004, Eigen::Vector3d(0.1, 0.7, -0.2).normalized());
+  cal.rect_right = Eigen::AngleAxisd(0.005, Eigen::Vector3d(-0.4, 0.2, 0.6).normalized());
+  const double f = 196.3125, b = 0.0500049;
+  cal.proj_left << f, 0, 171.5, 0, 0, f, 142.25, 0, 0, 0, 1, 0;
+  cal.proj_right = cal.proj_left;
+  cal.proj_right(0, 3) = -f * b;
+  cal.reprojection_error_px = 0.123;
+  c.fx = c.fy = f;
+  c.cx = 171.5;
+  c.cy = 142.25;
+  c.baseline = -cal.proj_right(0, 3) / cal.proj_right(0, 0);
+  c.camera_height = 0.45;
+  c.calibration = cal;
+  return c;
+}
+
+TEST_F(StereoCameraFile, CalibrationRoundTrips) {
+  const geometry::StereoCamera c = calibrated_camera();
+  ASSERT_FALSE(c.check()) << *c.check();
+  geometry::write_camera_yaml(dir_ / "cal.yaml", c);
+  const geometry::StereoCamera back = geometry::read_camera_yaml(dir_ / "cal.yaml");
+  ASSERT_TRUE(back.calibration);
+  const geometry::StereoCalibration& a = *c.calibration;
+  const geometry::StereoCalibration& b = *back.calibration;
+  // Written with 17 significant digits: every number comes back exactly.
+  EXPECT_EQ(back.fx, c.fx);
+  EXPECT_EQ(back.baseline, c.baseline);
+  for (const auto& [x, y] : {std::pair{a.left, b.left}, std::pair{a.right, b.right}}) {
+    EXPECT_EQ(x.fx, y.fx);
+    EXPECT_EQ(x.fy, y.fy);
+    EXPECT_EQ(x.cx, y.cx);
+    EXPECT_EQ(x.cy, y.cy);
+    EXPECT_EQ(x.distortion, y.distortion);
+  }
+  EXPECT_EQ(a.rotation, b.rotation);
+  EXPECT_EQ(a.translation, b.translation);
+  EXPECT_EQ(a.rect_left, b.rect_left);
+  EXPECT_EQ(a.rect_right, b.rect_right);
+  EXPECT_EQ(a.proj_left, b.proj_left);
+  EXPECT_EQ(a.proj_right, b.proj_right);
+  EXPECT_EQ(a.reprojection_error_px, b.reprojection_error_px);
+  // A file without the calibration still reads as a rectified camera.
+  geometry::StereoCamera plain = c;
+  plain.calibration.reset();
+  geometry::write_camera_yaml(dir_ / "plain.yaml", plain);
+  EXPECT_FALSE(geometry::read_camera_yaml(dir_ / "plain.yaml").calibration);
+}
+
+TEST_F(StereoCameraFile, InconsistentCalibrationsAreRefusedNamingTheKey) {
+  auto refused = [](const geometry::StereoCamera& c, const std::string& message) {
+    const auto problem = c.check();
+    ASSERT_TRUE(problem) << "accepted, expected: " << message;
+    EXPECT_NE(problem->find(message), std::string::npos) << *problem;
+  };
+  geometry::StereoCamera c = calibrated_camera();
+  c.fx += 0.5;
+  refused(c, "rect_left_projection");
+  c = calibrated_camera();
+  c.baseline *= 1.01;
+  refused(c, "rect_right_projection");
+  c = calibrated_camera();
+  c.calibration->right.distortion[1] = std::numeric_limits<double>::quiet_NaN();
+  refused(c, "right_distortion");
+  c = calibrated_camera();
+  c.calibration->rotation(0, 1) += 0.1;
+  refused(c, "stereo_rotation");
+  c = calibrated_camera();
+  c.calibration->left.fx = 0;
+  refused(c, "left_camera_matrix");
+  c = calibrated_camera();
+  c.calibration->reprojection_error_px = std::numeric_limits<double>::infinity();
+  refused(c, "reprojection_error");
+  EXPECT_THROW(geometry::write_camera_yaml(dir_ / "bad.yaml", c), std::invalid_argument);
+
+  // In a file: a missing part of the calibration, a matrix of the wrong shape.
+  geometry::write_camera_yaml(dir_ / "cal.yaml", calibrated_camera());
+  std::string text;
+  {
+    std::ifstream in(dir_ / "cal.yaml");
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto expect_refused = [&](const std::string& name, const std::string& t,
+                            const std::string& message) {
+    try {
+      geometry::read_camera_yaml(write(name, t));
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const stereowalk::io::IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  const auto at = text.find("stereo_translation:");
+  ASSERT_NE(at, std::string::npos);
+  const auto next = text.find("rect_left_rotation:");
+  expect_refused("notrans.yaml", text.substr(0, at) + text.substr(next),
+                 "missing key 'stereo_translation'");
+  const auto err = text.find("reprojection_error:");
+  expect_refused("noerr.yaml", text.substr(0, err), "missing key 'reprojection_error'");
+  // The translation as a 2x1 matrix.
+  std::string shape = text;
+  shape.replace(shape.find("rows: 3", at), 7, "rows: 2");
+  const auto data = shape.find("data: [", at) + 7;
+  shape.erase(data, shape.find(',', data) + 1 - data);
+  expect_refused("shape.yaml", shape, "'stereo_translation' is not a 3x1 matrix");
 }
 
 // Ground truth in, ground truth out: the renderer's true disparity, quantized to the engine's
