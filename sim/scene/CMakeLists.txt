@@ -5,7 +5,11 @@ add_library(stereowalk_scene
   src/texture.cpp
   src/world.cpp
   src/renderer.cpp
-  src/scenes.cpp)
+  src/scenes.cpp
+  src/real_cameras.cpp
+  src/checkerboard.cpp)
 target_include_directories(stereowalk_scene PUBLIC include)
-target_link_libraries(stereowalk_scene PUBLIC Eigen3::Eigen stereowalk_io stereowalk_geometry opencv_core
-  PRIVATE Threads::Threads stereowalk_warnings)
+# stereowalk_calibration: the true calibration's ideal rectification is the one `calibrate` uses.
+target_link_libraries(stereowalk_scene PUBLIC Eigen3::Eigen stereowalk_io stereowalk_geometry
+  opencv_core
+  PRIVATE stereowalk_calibration Threads::Threads stereowalk_warnings)

@@ -1,7 +1,5 @@
 #include "stereowalk/scene/camera_rig.hpp"
 
-
-
 namespace stereowalk::scene {
 
 CameraRig make_head_rig(double head_height, double pitch_rad, double x, double y, double yaw) {
@@ -25,7 +23,24 @@ CameraRig make_head_rig(double head_height, double pitch_rad, double x, double y
 }
 
 Eigen::Isometry3d world_from_right(const CameraRig& rig) {
-  return rig.world_from_left * Eigen::Translation3d(rig.baseline, 0.0, 0.0);
+  if (!rig.real) return rig.world_from_left * Eigen::Translation3d(rig.baseline, 0.0, 0.0);
+  Eigen::Isometry3d left_from_right = Eigen::Isometry3d::Identity();
+  left_from_right.linear() = right_from_left_rotation(*rig.real).transpose();
+  left_from_right.translation() =
+      Eigen::Vector3d(rig.baseline, rig.real->vertical_offset, rig.real->forward_offset);
+  return rig.world_from_left * left_from_right;
+}
+
+Eigen::Matrix3d right_from_left_rotation(const RealCameras& cameras) {
+  const double angle = cameras.right_rotation.norm();
+  if (angle == 0.0) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, cameras.right_rotation / angle).toRotationMatrix();
+}
+
+Eigen::Vector3d right_from_left_translation(const RealCameras& cameras, double baseline) {
+  // x_right = R (x_left - c) with c the right centre in the left frame.
+  const Eigen::Vector3d centre(baseline, cameras.vertical_offset, cameras.forward_offset);
+  return -right_from_left_rotation(cameras) * centre;
 }
 
 Eigen::Vector3d pixel_ray(const CameraRig& rig, double u, double v) {

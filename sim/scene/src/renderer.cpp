@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "stereowalk/geometry/lens.hpp"
 #include "stereowalk/scene/noise.hpp"
 
 namespace stereowalk::scene {
@@ -21,7 +22,13 @@ constexpr double kVisibilityTolerance = 1e-6;
 struct Camera {
   Eigen::Matrix3d world_from_camera;
   Eigen::Vector3d centre;
+  const geometry::LensIntrinsics* lens = nullptr;  // a real camera's; nullptr: the ideal pinhole
 };
+
+// The ray (z = 1, optical frame) behind pixel coordinates (u, v) of one camera.
+Eigen::Vector3d camera_ray(const CameraRig& rig, const Camera& camera, double u, double v) {
+  return camera.lens != nullptr ? geometry::raw_ray(*camera.lens, u, v) : pixel_ray(rig, u, v);
+}
 
 void validate(const CameraRig& rig, const SensorModel& sensor) {
   const auto fail = [](const std::string& what) {
@@ -31,6 +38,9 @@ void validate(const CameraRig& rig, const SensorModel& sensor) {
     fail("image size must be positive, got " + std::to_string(rig.width) + "x" +
          std::to_string(rig.height));
   if (!(rig.fx > 0.0) || !(rig.fy > 0.0)) fail("focal lengths must be positive");
+  if (rig.real && !(rig.real->left.fx > 0.0 && rig.real->left.fy > 0.0 &&
+                    rig.real->right.fx > 0.0 && rig.real->right.fy > 0.0))
+    fail("real cameras' focal lengths must be positive");
   if (!(rig.baseline > 0.0)) fail("baseline must be positive");
   if (sensor.supersample < 1 || sensor.supersample > 64)
     fail("supersample must be in 1..64, got " + std::to_string(sensor.supersample));
@@ -52,7 +62,7 @@ double pixel_radiance(const RayCaster& caster, const CameraRig& rig, const Camer
     for (int i = 0; i < supersample; ++i) {
       const double u = x - 0.5 + (i + 0.5) * step;
       const Eigen::Vector3d direction =
-          (camera.world_from_camera * pixel_ray(rig, u, v)).normalized();
+          (camera.world_from_camera * camera_ray(rig, camera, u, v)).normalized();
       const auto hit = caster.cast(camera.centre, direction);
       sum += hit ? radiance(world, *hit) : world.background_level;
     }
@@ -80,19 +90,30 @@ void render_row(const RowContext& c, int y, RenderedPair& out) {
                                   s.noise_sigma * noise::gaussian(c.right_noise_seed, x, y));
 
     // Ground truth at the left pixel centre.
-    const Eigen::Vector3d ray_camera = pixel_ray(rig, x, y).normalized();
+    const Eigen::Vector3d ray_camera = camera_ray(rig, c.left, x, y).normalized();
     const auto hit = c.caster.cast(c.left.centre, c.left.world_from_camera * ray_camera);
     if (!hit) continue;  // gt stays +inf, nonocc 0
     const double depth = hit->distance * ray_camera.z();
     out.gt_depth.at(x, y) = static_cast<float>(depth);
-    out.gt_disparity.at(x, y) = static_cast<float>(disparity_from_depth(rig, depth));
 
     const Eigen::Vector3d in_right =
         c.right.world_from_camera.transpose() * (hit->point - c.right.centre);
+    if (c.right.lens != nullptr) {
+      // Raw images: the column offset to where the point lies in the raw right image (its
+      // row differs by a few pixels there).
+      if (in_right.z() <= 0.0) continue;
+      out.gt_disparity.at(x, y) =
+          static_cast<float>(x - geometry::project_raw(*c.right.lens, in_right).x());
+    } else {
+      out.gt_disparity.at(x, y) = static_cast<float>(disparity_from_depth(rig, depth));
+    }
     if (in_right.z() <= 0.0) continue;
-    const Eigen::Vector2d pixel_right = project(rig, in_right);
+    const Eigen::Vector2d pixel_right = c.right.lens != nullptr
+                                            ? geometry::project_raw(*c.right.lens, in_right)
+                                            : project(rig, in_right);
     // Inside the right image: x between the outermost pixel centres, where the right image can
-    // be interpolated; y is the same row up to rounding (the pair is rectified).
+    // be interpolated; y is the same row up to rounding (the ideal pair is rectified), a row
+    // inside the image for real cameras.
     constexpr double kPixelSlack = 1e-6;
     if (pixel_right.x() < -kPixelSlack || pixel_right.x() > rig.width - 1 + kPixelSlack ||
         pixel_right.y() < -0.5 || pixel_right.y() > rig.height - 0.5)
@@ -116,8 +137,10 @@ RenderedPair render(const World& world, const CameraRig& rig, const SensorModel&
   const RowContext context{caster,
                            rig,
                            sensor,
-                           {rig.world_from_left.linear(), rig.world_from_left.translation()},
-                           {right_pose.linear(), right_pose.translation()},
+                           {rig.world_from_left.linear(), rig.world_from_left.translation(),
+                            rig.real ? &rig.real->left : nullptr},
+                           {right_pose.linear(), right_pose.translation(),
+                            rig.real ? &rig.real->right : nullptr},
                            noise::mix(seed ^ 0x1eff00d5ULL),
                            noise::mix(seed ^ 0x816e7001ULL)};
 

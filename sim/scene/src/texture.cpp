@@ -54,6 +54,14 @@ double albedo(const Texture& texture, const Eigen::Vector2d& uv) {
                           static_cast<long long>(std::floor(uv.y() / c.cell));
       return (parity & 1) != 0 ? c.light : c.dark;
     }
+    double operator()(const CalibrationBoard& b) const {
+      // Square coordinates from the board's corner: 0..columns + 1, 0..rows + 1.
+      const double su = uv.x() / b.square + 0.5 * (b.columns + 1);
+      const double sv = uv.y() / b.square + 0.5 * (b.rows + 1);
+      if (su < 0 || sv < 0 || su >= b.columns + 1 || sv >= b.rows + 1) return b.light;
+      const auto parity = static_cast<long long>(su) + static_cast<long long>(sv);
+      return (parity & 1) != 0 ? b.light : b.dark;
+    }
   };
   return std::visit(Visitor{uv}, texture);
 }

@@ -55,7 +55,18 @@ struct Checker {
   double light = 190.0;
 };
 
-using Texture = std::variant<Carpet, WhiteSheet, Stripes, Wood, Speckle, Checker>;
+// A calibration target: a checkerboard of (columns + 1) x (rows + 1) squares, i.e. columns x
+// rows inner corners (OpenCV's pattern size), centred on uv = 0, inside a quiet light border
+// (everything outside the squares is `light`). Its outermost squares are dark at the corners.
+struct CalibrationBoard {
+  int columns = 9, rows = 6;
+  double square = 0.03;  // metres
+  double border = 0.03;  // metres of quiet border around the squares (the box it is on)
+  double dark = 30.0;
+  double light = 220.0;
+};
+
+using Texture = std::variant<Carpet, WhiteSheet, Stripes, Wood, Speckle, Checker, CalibrationBoard>;
 
 // Albedo (gray level, not clamped) of the texture at surface coordinates uv (metres).
 double albedo(const Texture& texture, const Eigen::Vector2d& uv);
