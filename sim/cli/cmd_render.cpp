@@ -1,5 +1,6 @@
 // `stereowalk render`: a simulated stereo pair with exact ground truth, from a named scene or
-// a random one.
+// a random one, by the ideal rectified pair or (--real-cameras) by real, distorted cameras; or
+// (--checkerboard) a calibration target seen from many poses, for `stereowalk calibrate`.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,12 +12,16 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "stereowalk/io/atomic_file.hpp"
 #include "stereowalk/io/image_io.hpp"
+#include "stereowalk/geometry/stereo_camera.hpp"
 #include "stereowalk/io/pfm.hpp"
 #include "stereowalk/scene/camera_rig.hpp"
+#include "stereowalk/scene/checkerboard.hpp"
+#include "stereowalk/scene/real_cameras.hpp"
 #include "stereowalk/scene/renderer.hpp"
 #include "stereowalk/scene/scenes.hpp"
 
@@ -36,7 +41,61 @@ struct RenderOptions {
   double pitch_deg = 30.0;
   double baseline = 0.05;
   double focal = 200.0;
+  bool focal_given = false;
+  bool real_cameras = false;
+  bool checkerboard = false;
+  int poses = 20;
+  std::string pattern = "9x6";
+  double square = 0.03;
 };
+
+// A "COLSxROWS" board for the renderer (the same grammar as calibrate's --pattern).
+void parse_board(const std::string& text, int& columns, int& rows) {
+  char x = 0;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &columns, &x, &rows, &rest) != 3 || x != 'x' ||
+      columns < 2 || rows < 2 || columns > 64 || rows > 64)
+    throw InputError("--pattern '" + text + "': expected COLSxROWS, the board's inner corners " +
+                     "(2..64 each), e.g. 9x6");
+}
+
+// `--checkerboard`: the board seen by the real cameras from `poses` seeded poses.
+void run_checkerboard(const RenderOptions& o) {
+  if (o.scene) throw InputError("render: --checkerboard renders its own scene; drop --scene");
+  scene::CalibrationBoard board;
+  parse_board(o.pattern, board.columns, board.rows);
+  board.square = o.square;
+  scene::CameraRig rig;
+  rig.baseline = o.baseline;
+  rig.real = scene::RealCameras{};
+  const std::uint64_t seed = o.seed.value_or(0);
+  std::vector<scene::CameraRig> views;
+  try {
+    views = scene::checkerboard_views(rig, board, o.poses, seed);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("render --checkerboard: ") + e.what() + " (--pattern " +
+                     o.pattern + ", --square " + std::to_string(o.square) + ")");
+  }
+  const scene::World world = scene::checkerboard_world(board);
+  io::OutputSet outputs(o.out);
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const scene::RenderedPair pair = scene::render(world, views[i], o.sensor, seed + i);
+    char id[24];
+    std::snprintf(id, sizeof id, "%03zu", i);
+    outputs.add(std::string("left_") + id + ".png",
+                [&](const auto& p) { io::write_png(p, pair.left); });
+    outputs.add(std::string("right_") + id + ".png",
+                [&](const auto& p) { io::write_png(p, pair.right); });
+  }
+  const geometry::StereoCamera truth = scene::true_calibration(rig);
+  outputs.add("true_camera.yaml", [&](const auto& p) { geometry::write_camera_yaml(p, truth); });
+  outputs.commit();
+  std::printf("wrote left_000.png .. left_%03d.png, right_*.png and true_camera.yaml to %s "
+              "(%d poses of a %s board of %.3f m squares, seed %llu; true rectified fx %.3f, "
+              "baseline %.5f m)\n",
+              o.poses - 1, o.out.string().c_str(), o.poses, o.pattern.c_str(), o.square,
+              static_cast<unsigned long long>(seed), truth.fx, truth.baseline);
+}
 
 std::string scene_list() {
   std::string list;
@@ -46,6 +105,7 @@ std::string scene_list() {
 }
 
 void run_render(const RenderOptions& o) {
+  if (o.checkerboard) return run_checkerboard(o);
   if (o.seed.has_value() == o.scene.has_value())
     throw InputError("render: give exactly one of --seed N (random scene) or --scene NAME (" +
                      scene_list() + ")");
@@ -61,8 +121,24 @@ void run_render(const RenderOptions& o) {
   rig.baseline = o.baseline;
   rig.fx = o.focal;
   rig.fy = o.focal;
+  if (o.real_cameras) {
+    if (o.focal_given)
+      throw InputError("render: --focal sets the ideal pair's focal length; --real-cameras "
+                       "have their own lenses");
+    rig.real = scene::RealCameras{};
+  }
   // A named scene has no seed of its own; its sensor noise is seeded with 0.
   const scene::RenderedPair pair = scene::render(world, rig, o.sensor, o.seed.value_or(0));
+  // Real cameras: camera.yaml is their true calibration, and the truth of its rectified view
+  // (what a system rectifying with it should measure) comes beside the raw truth.
+  std::optional<geometry::StereoCamera> truth;
+  std::optional<scene::RectifiedTruth> rectified;
+  if (o.real_cameras) {
+    truth = scene::true_calibration(rig);
+    truth->camera_height = o.head_height;
+    truth->camera_pitch = pitch_rad;
+    rectified = scene::render_rectified_truth(world, rig, *truth);
+  }
 
   io::OutputSet outputs(o.out);
   outputs.add("left.png", [&](const auto& p) { io::write_png(p, pair.left); });
@@ -70,8 +146,17 @@ void run_render(const RenderOptions& o) {
   outputs.add("gt_disparity.pfm", [&](const auto& p) { io::write_pfm(p, pair.gt_disparity); });
   outputs.add("gt_depth.pfm", [&](const auto& p) { io::write_pfm(p, pair.gt_depth); });
   outputs.add("nonocc.png", [&](const auto& p) { io::write_png(p, pair.nonocc); });
-  outputs.add("camera.yaml",
-              [&](const auto& p) { scene::write_camera_yaml(p, rig, o.head_height, pitch_rad); });
+  if (truth) {
+    outputs.add("camera.yaml", [&](const auto& p) { geometry::write_camera_yaml(p, *truth); });
+    outputs.add("rect_gt_disparity.pfm",
+                [&](const auto& p) { io::write_pfm(p, rectified->disparity); });
+    outputs.add("rect_gt_depth.pfm", [&](const auto& p) { io::write_pfm(p, rectified->depth); });
+    outputs.add("rect_nonocc.png", [&](const auto& p) { io::write_png(p, rectified->nonocc); });
+  } else {
+    outputs.add("camera.yaml", [&](const auto& p) {
+      scene::write_camera_yaml(p, rig, o.head_height, pitch_rad);
+    });
+  }
   outputs.commit();
 
   float lo = std::numeric_limits<float>::infinity();
@@ -84,10 +169,12 @@ void run_render(const RenderOptions& o) {
   }
   const std::string what = o.seed ? "random scene " + std::to_string(*o.seed) : "scene " + *o.scene;
   std::printf(
-      "wrote left.png right.png gt_disparity.pfm gt_depth.pfm nonocc.png camera.yaml to %s "
-      "(%s, %dx%d, ground-truth disparity %.1f..%.1f px)\n",
+      "wrote left.png right.png gt_disparity.pfm gt_depth.pfm nonocc.png camera.yaml%s to %s "
+      "(%s, %dx%d%s, ground-truth disparity %.1f..%.1f px)\n",
+      truth ? " rect_gt_disparity.pfm rect_gt_depth.pfm rect_nonocc.png" : "",
       o.out.string().c_str(), what.c_str(), rig.width, rig.height,
-      std::isfinite(lo) ? static_cast<double>(lo) : 0.0, static_cast<double>(hi));
+      truth ? ", real cameras: raw images" : "", std::isfinite(lo) ? static_cast<double>(lo) : 0.0,
+      static_cast<double>(hi));
 }
 
 }  // namespace
@@ -126,14 +213,33 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--baseline", options->baseline, "Stereo baseline, m")
       ->check(CLI::Range(0.001, 1.0))
       ->capture_default_str();
-  cmd->add_option("--focal", options->focal, "Focal length, pixels")
-      ->check(CLI::Range(10.0, 5000.0))
+  CLI::Option* focal = cmd->add_option("--focal", options->focal, "Focal length, pixels")
+                           ->check(CLI::Range(10.0, 5000.0))
+                           ->capture_default_str();
+  cmd->add_flag("--real-cameras", options->real_cameras,
+                "Render raw images by real cameras (lens distortion, intrinsics of their own, "
+                "the right camera turned and offset); camera.yaml is their true calibration, "
+                "rect_gt_* the truth of its rectified view");
+  CLI::Option* checkerboard = cmd->add_flag(
+      "--checkerboard", options->checkerboard,
+      "Render a checkerboard target by the real cameras from --poses poses (seeded by --seed) "
+      "into left_NNN.png / right_NNN.png and true_camera.yaml, for `calibrate`");
+  checkerboard->excludes(scene_opt);
+  cmd->add_option("--poses", options->poses, "--checkerboard: number of poses")
+      ->check(CLI::Range(1, 500))
+      ->capture_default_str();
+  cmd->add_option("--pattern", options->pattern,
+                  "--checkerboard: the board's inner corners, COLSxROWS")
+      ->capture_default_str();
+  cmd->add_option("--square", options->square, "--checkerboard: square side, m")
+      ->check(CLI::Range(0.005, 0.5))
       ->capture_default_str();
   cmd->add_option("--supersample", options->sensor.supersample,
                   "Anti-aliasing: N x N samples per pixel")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
-  cmd->callback([options, seed, scene_opt] {
+  cmd->callback([options, seed, scene_opt, focal] {
+    options->focal_given = focal->count() > 0;
     if (seed->count() > 0) options->seed = options->seed_value;
     if (scene_opt->count() > 0) options->scene = options->scene_value;
     run_render(*options);

@@ -24,5 +24,6 @@ void add_floor_command(CLI::App& app);
 void add_evaluate_floor_command(CLI::App& app);
 void add_plan_command(CLI::App& app);
 void add_nav_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 
 }  // namespace stereowalk::cli

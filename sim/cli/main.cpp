@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   stereowalk::cli::add_evaluate_floor_command(app);
   stereowalk::cli::add_plan_command(app);
   stereowalk::cli::add_nav_command(app);
+  stereowalk::cli::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -125,7 +125,7 @@ TEST_F(CliTest, MatchReadsColourPpmAndJpeg) {
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  for (const char* sub : {"render", "match", "evaluate"}) {  // the commands that write --out
+  for (const char* sub : {"render", "match", "evaluate", "calibrate"}) {  // they write --out
     const CmdResult r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("--out"), std::string::npos) << sub << r.out;
@@ -207,6 +207,76 @@ namespace {
 
 // `stereowalk link --engine model` (in every build, also without the RTL): the firmware on the
 // board with the model engine; responses, refusals and the dump.
+// The calibration workflow: checkerboard pairs by the real cameras, calibrate, camera.yaml.
+TEST_F(CliTest, CheckerboardThenCalibrate) {
+  const fs::path boards = dir_ / "boards";
+  const CmdResult r = run("render --checkerboard --poses 8 --seed 3 --out " + boards.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* f : {"left_000.png", "right_000.png", "left_007.png", "right_007.png",
+                        "true_camera.yaml"})
+    EXPECT_TRUE(fs::exists(boards / f)) << f;
+  const fs::path yaml = dir_ / "cal" / "camera.yaml";
+  const CmdResult c = run("calibrate --images " + boards.string() +
+                          " --pattern 9x6 --square 0.03 --json --out " + yaml.string());
+  ASSERT_EQ(c.status, 0) << c.out;
+  const auto j = nlohmann::json::parse(c.out);
+  EXPECT_EQ(j["pairs"], 8);
+  EXPECT_LT(j["stereo_rms_px"].get<double>(), 0.3);
+  EXPECT_NEAR(j["rectified"]["baseline_m"].get<double>(), 0.05, 0.0005);
+  std::ifstream in(yaml);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* key : {"fx:", "baseline:", "left_distortion:", "rect_right_projection:",
+                          "reprojection_error:"})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+  const CmdResult human = run("calibrate --images " + boards.string() + " --out " + yaml.string());
+  EXPECT_EQ(human.status, 0) << human.out;
+  EXPECT_NE(human.out.find("stereo: RMS"), std::string::npos) << human.out;
+}
+
+TEST_F(CliTest, CalibrateRejectsBadInput) {
+  const fs::path yaml = dir_ / "out" / "camera.yaml";
+  const auto rejected = [&](const std::string& args, const std::string& expect) {
+    const CmdResult r = run("calibrate " + args + " --out " + yaml.string());
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(expect), std::string::npos) << "message lacks '" << expect << "':\n"
+                                                     << r.out;
+    EXPECT_FALSE(fs::exists(yaml)) << "written by: " << args;
+  };
+  const fs::path empty = dir_ / "empty";
+  fs::create_directories(empty);
+  rejected("--images " + (dir_ / "nowhere").string(), (dir_ / "nowhere").string());
+  rejected("--images " + empty.string(), "no image pairs");
+  rejected("--images " + empty.string() + " --pattern 9by6", "--pattern '9by6'");
+  // Pairs without a board: a rendered scene's images under calibration names.
+  const fs::path s = scene();
+  const fs::path pairs = dir_ / "pairs";
+  fs::create_directories(pairs);
+  for (int i = 0; i < 6; ++i) {
+    fs::copy_file(s / "left.png", pairs / ("left_00" + std::to_string(i) + ".png"));
+    fs::copy_file(s / "right.png", pairs / ("right_00" + std::to_string(i) + ".png"));
+  }
+  rejected("--images " + pairs.string(), "not found in pairs 000");
+  fs::remove(pairs / "right_003.png");
+  rejected("--images " + pairs.string(), "left_003.png has no partner");
+}
+
+TEST_F(CliTest, RenderWithRealCameras) {
+  const fs::path out = dir_ / "real";
+  const CmdResult r = run("render --scene default --real-cameras --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* f : {"left.png", "gt_disparity.pfm", "camera.yaml", "rect_gt_disparity.pfm",
+                        "rect_gt_depth.pfm", "rect_nonocc.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream in(out / "camera.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("rect_left_projection:"), std::string::npos);
+  EXPECT_NE(text.find("camera_pitch:"), std::string::npos);
+  const CmdResult focal =
+      run("render --scene default --real-cameras --focal 300 --out " + (dir_ / "f").string());
+  EXPECT_EQ(focal.status, 2) << focal.out;
+  EXPECT_FALSE(fs::exists(dir_ / "f"));
+}
+
 TEST_F(CliTest, LinkOnTheModelBoard) {
   const std::string script = write_file("s.link",
                                         "commit DISP_MIN=5 DISP_MAX=45\n"
