@@ -24,8 +24,8 @@ Eigen::Vector3d raw_ray(const LensIntrinsics& lens, double u, double v) {
   const auto& [k1, k2, p1, p2, k3] = lens.distortion;
   const Eigen::Vector2d target((u - lens.cx) / lens.fx, (v - lens.cy) / lens.fy);
   Eigen::Vector2d xy = target;
-  // Newton on distort(xy) = target; the fixed-point iteration OpenCV uses needs ~20 steps for
-  // 1e-12 at the image corners, Newton 3-4.
+  // Newton on distort(xy) = target: quadratic convergence, so a strong lens converges too
+  // (OpenCV's fixed-point iteration takes 6 steps to 1e-12 at the simulator's image corner).
   constexpr int kMaxIterations = 30;
   for (int i = 0; i < kMaxIterations; ++i) {
     const double x = xy.x(), y = xy.y();
