@@ -165,7 +165,6 @@ std::vector<PairFiles> list_image_pairs(const std::filesystem::path& dir) {
   // id -> (left, right)
   std::map<std::string, std::pair<std::filesystem::path, std::filesystem::path>> found;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
     if (!entry.is_regular_file() || entry.path().extension() != ".png") continue;
     const std::string stem = entry.path().stem().string();
     if (stem.starts_with("left_")) found[stem.substr(5)].first = entry.path();
