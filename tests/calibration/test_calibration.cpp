@@ -55,7 +55,8 @@ class RenderedBoards : public ::testing::Test {
 
 TEST_F(RenderedBoards, CalibrationRecoversTheSimulatedCameras) {
   const calibration::Result& r = result_;
-  ASSERT_EQ(r.used.size(), pairs_.size());
+  for (const std::string& id : r.rejected) std::printf("board not found in pair %s\n", id.c_str());
+  EXPECT_EQ(r.used.size(), pairs_.size());
   const geometry::StereoCalibration& found = *r.camera.calibration;
   const geometry::StereoCamera truth = scene::true_calibration(rig_);
   const geometry::StereoCalibration& t = *truth.calibration;

@@ -109,12 +109,16 @@ std::optional<std::vector<Eigen::Vector2d>> find_corners(const Plane<std::uint8_
   const cv::Size size(pattern.columns, pattern.rows);
   std::vector<cv::Point2f> corners;
   // Histogram equalization first, as OpenCV's sample does; it lost boards that the adaptive
-  // threshold alone found (2 of 20 rendered right images, brighter than the left ones).
+  // threshold alone found (2 of 20 rendered right images, brighter than the left ones). Last,
+  // the sector-based detector: it found a board before the rendered carpet that neither
+  // threshold separated (1 of 16 pairs).
   const int attempts[] = {cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE,
                           cv::CALIB_CB_ADAPTIVE_THRESH};
-  const bool found = std::any_of(std::begin(attempts), std::end(attempts), [&](int flags) {
+  const auto classic = [&](int flags) {
     return cv::findChessboardCorners(gray, size, corners, flags);
-  });
+  };
+  const bool found = std::any_of(std::begin(attempts), std::end(attempts), classic) ||
+                     cv::findChessboardCornersSB(gray, size, corners);
   if (!found) return std::nullopt;
   // The refinement window stays inside one square: at most 0.4 of the smallest corner spacing
   // (a window reaching the next corner pulls the estimate toward it).

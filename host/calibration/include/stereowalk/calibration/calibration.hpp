@@ -36,8 +36,9 @@ BoardPattern parse_pattern(std::string_view text, double square);
 // The board's inner corners on its plane (z = 0), in findChessboardCorners' order: row by row.
 std::vector<Eigen::Vector3d> board_points(const BoardPattern& pattern);
 
-// The inner corners found in an image (cv::findChessboardCorners refined by cv::cornerSubPix),
-// row by row, or nullopt when the whole board is not found.
+// The inner corners found in an image (cv::findChessboardCorners, else
+// cv::findChessboardCornersSB, refined by cv::cornerSubPix), row by row, or nullopt when the
+// whole board is not found.
 std::optional<std::vector<Eigen::Vector2d>> find_corners(const Plane<std::uint8_t>& image,
                                                         const BoardPattern& pattern);
 
