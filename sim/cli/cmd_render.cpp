@@ -134,9 +134,7 @@ void run_render(const RenderOptions& o) {
   std::optional<geometry::StereoCamera> truth;
   std::optional<scene::RectifiedTruth> rectified;
   if (o.real_cameras) {
-    truth = scene::true_calibration(rig);
-    truth->camera_height = o.head_height;
-    truth->camera_pitch = pitch_rad;
+    truth = scene::stereo_camera(rig, o.head_height, pitch_rad);
     rectified = scene::render_rectified_truth(world, rig, *truth);
   }
 

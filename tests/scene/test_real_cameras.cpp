@@ -31,6 +31,10 @@ TEST(RealCameras, RectificationFetchesFromNearby) {
   const CameraRig rig = real_head_rig();
   const geometry::StereoCamera camera = true_calibration(rig);
   ASSERT_FALSE(camera.check()) << *camera.check();
+  const geometry::StereoCamera with_priors = stereo_camera(rig, 0.45, 0.5);
+  ASSERT_TRUE(with_priors.calibration);
+  EXPECT_EQ(with_priors.fx, camera.fx);
+  EXPECT_EQ(with_priors.camera_height, 0.45);
   const geometry::StereoCalibration& c = *camera.calibration;
   EXPECT_NEAR(camera.baseline,
               std::hypot(rig.baseline, rig.real->vertical_offset, rig.real->forward_offset), 1e-9);

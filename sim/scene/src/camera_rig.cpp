@@ -1,5 +1,7 @@
 #include "stereowalk/scene/camera_rig.hpp"
 
+#include "stereowalk/scene/real_cameras.hpp"
+
 namespace stereowalk::scene {
 
 CameraRig make_head_rig(double head_height, double pitch_rad, double x, double y, double yaw) {
@@ -68,6 +70,12 @@ double depth_from_disparity(const CameraRig& rig, double disparity) {
 }
 
 geometry::StereoCamera stereo_camera(const CameraRig& rig, double head_height, double pitch_rad) {
+  if (rig.real) {
+    geometry::StereoCamera c = true_calibration(rig);
+    c.camera_height = head_height;
+    c.camera_pitch = pitch_rad;
+    return c;
+  }
   geometry::StereoCamera c;
   c.image_width = rig.width;
   c.image_height = rig.height;

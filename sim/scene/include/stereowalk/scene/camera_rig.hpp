@@ -83,7 +83,8 @@ Eigen::Vector3d world_point(const CameraRig& rig, double u, double v, double dep
 double disparity_from_depth(const CameraRig& rig, double depth);  // fx * baseline / depth
 double depth_from_disparity(const CameraRig& rig, double disparity);
 
-// The calibration the host knows (host/geometry), with the head's height and pitch as priors.
+// The calibration the host knows (host/geometry), with the head's height and pitch as priors;
+// with real cameras their true calibration (true_calibration in real_cameras.hpp).
 geometry::StereoCamera stereo_camera(const CameraRig& rig, double head_height, double pitch_rad);
 
 // Writes it as the host reads it (geometry::write_camera_yaml: cv::FileStorage YAML with
