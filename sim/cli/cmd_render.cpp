@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "stereowalk/io/atomic_file.hpp"
 #include "stereowalk/io/image_io.hpp"
+#include "stereowalk/calibration/calibration.hpp"
 #include "stereowalk/geometry/stereo_camera.hpp"
 #include "stereowalk/io/pfm.hpp"
 #include "stereowalk/scene/camera_rig.hpp"
@@ -49,22 +50,21 @@ struct RenderOptions {
   double square = 0.03;
 };
 
-// A "COLSxROWS" board for the renderer (the same grammar as calibrate's --pattern).
-void parse_board(const std::string& text, int& columns, int& rows) {
-  char x = 0;
-  char rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &columns, &x, &rows, &rest) != 3 || x != 'x' ||
-      columns < 2 || rows < 2 || columns > 64 || rows > 64)
-    throw InputError("--pattern '" + text + "': expected COLSxROWS, the board's inner corners " +
-                     "(2..64 each), e.g. 9x6");
-}
-
 // `--checkerboard`: the board seen by the real cameras from `poses` seeded poses.
 void run_checkerboard(const RenderOptions& o) {
   if (o.scene) throw InputError("render: --checkerboard renders its own scene; drop --scene");
+  if (o.focal_given)
+    throw InputError("render: --checkerboard renders by the real cameras, which have their own "
+                     "lenses; drop --focal");
   scene::CalibrationBoard board;
-  parse_board(o.pattern, board.columns, board.rows);
-  board.square = o.square;
+  try {  // calibrate's grammar, so that what one renders the other reads
+    const calibration::BoardPattern pattern = calibration::parse_pattern(o.pattern, o.square);
+    board.columns = pattern.columns;
+    board.rows = pattern.rows;
+    board.square = pattern.square;
+  } catch (const calibration::CalibrationError& e) {
+    throw InputError(std::string("render: ") + e.what());
+  }
   scene::CameraRig rig;
   rig.baseline = o.baseline;
   rig.real = scene::RealCameras{};

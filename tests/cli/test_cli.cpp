@@ -231,6 +231,12 @@ TEST_F(CliTest, CheckerboardThenCalibrate) {
   const CmdResult human = run("calibrate --images " + boards.string() + " --out " + yaml.string());
   EXPECT_EQ(human.status, 0) << human.out;
   EXPECT_NE(human.out.find("stereo: RMS"), std::string::npos) << human.out;
+  for (const char* bad : {"--pattern 9by6", "--focal 300", "--scene default"}) {
+    const CmdResult r2 = run(std::string("render --checkerboard ") + bad + " --out " +
+                             (dir_ / "bad").string());
+    EXPECT_EQ(r2.status, 2) << bad << "\n" << r2.out;
+    EXPECT_FALSE(fs::exists(dir_ / "bad")) << bad;
+  }
 }
 
 TEST_F(CliTest, CalibrateRejectsBadInput) {
