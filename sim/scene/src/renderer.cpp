@@ -98,19 +98,14 @@ void render_row(const RowContext& c, int y, RenderedPair& out) {
 
     const Eigen::Vector3d in_right =
         c.right.world_from_camera.transpose() * (hit->point - c.right.centre);
-    if (c.right.lens != nullptr) {
-      // Raw images: the column offset to where the point lies in the raw right image (its
-      // row differs by a few pixels there).
-      if (in_right.z() <= 0.0) continue;
-      out.gt_disparity.at(x, y) =
-          static_cast<float>(x - geometry::project_raw(*c.right.lens, in_right).x());
-    } else {
-      out.gt_disparity.at(x, y) = static_cast<float>(disparity_from_depth(rig, depth));
-    }
+    const bool raw = c.right.lens != nullptr;
+    if (!raw) out.gt_disparity.at(x, y) = static_cast<float>(disparity_from_depth(rig, depth));
     if (in_right.z() <= 0.0) continue;
-    const Eigen::Vector2d pixel_right = c.right.lens != nullptr
-                                            ? geometry::project_raw(*c.right.lens, in_right)
-                                            : project(rig, in_right);
+    const Eigen::Vector2d pixel_right =
+        raw ? geometry::project_raw(*c.right.lens, in_right) : project(rig, in_right);
+    // Raw images: the column offset to where the point lies in the raw right image (its row
+    // differs there by a few pixels).
+    if (raw) out.gt_disparity.at(x, y) = static_cast<float>(x - pixel_right.x());
     // Inside the right image: x between the outermost pixel centres, where the right image can
     // be interpolated; y is the same row up to rounding (the ideal pair is rectified), a row
     // inside the image for real cameras.
