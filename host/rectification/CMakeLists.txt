@@ -4,5 +4,5 @@
 add_library(stereowalk_rectification STATIC src/rectify_map.cpp src/map_upload.cpp)
 target_include_directories(stereowalk_rectification PUBLIC include)
 target_link_libraries(stereowalk_rectification PUBLIC stereowalk_hls Eigen3::Eigen stereowalk_io
-                      stereowalk_link stereowalk_regmap
+                      stereowalk_link stereowalk_regmap stereowalk_geometry
                       PRIVATE opencv_core opencv_calib3d stereowalk_warnings)

@@ -1,6 +1,6 @@
 # The rectification map: the grid against OpenCV's full maps, and the map file.
 add_executable(test_rectification test_rectify_map.cpp)
-target_link_libraries(test_rectification PRIVATE stereowalk_rectification stereowalk_io
+target_link_libraries(test_rectification PRIVATE stereowalk_rectification stereowalk_geometry stereowalk_io
                       opencv_core opencv_imgproc opencv_calib3d GTest::gtest_main
                       stereowalk_test_warnings)
 gtest_discover_tests(test_rectification TEST_PREFIX rectification. DISCOVERY_TIMEOUT 60)

@@ -41,86 +41,100 @@ Eigen::Matrix3d intrinsics(double fx, double fy, double cx, double cy) {
 
 // A pair like the simulator's real cameras: lenses a little apart, the right camera turned by
 // a few tenths of a degree and 0.8 mm low; rectified by OpenCV (alpha 0, zero disparity).
-struct Pair {
-  CameraRectification left, right;
-};
-Pair realistic_pair() {
-  Pair pair;
-  pair.left.camera_matrix = intrinsics(201.0, 200.5, 177.0, 142.0);
-  pair.left.distortion = {-0.03, 0.005, 0.0003, -0.0002, 0.0};
-  pair.right.camera_matrix = intrinsics(199.2, 199.0, 174.0, 145.0);
-  pair.right.distortion = {-0.028, 0.004, -0.0002, 0.0003, 0.0};
+geometry::StereoCalibration realistic_pair() {
+  geometry::StereoCalibration c;
+  c.left = {201.0, 200.5, 177.0, 142.0, {-0.03, 0.005, 0.0003, -0.0002, 0.0}};
+  c.right = {199.2, 199.0, 174.0, 145.0, {-0.028, 0.004, -0.0002, 0.0003, 0.0}};
   const double deg = M_PI / 180.0;
-  const Eigen::Matrix3d rotation = (Eigen::AngleAxisd(0.3 * deg, Eigen::Vector3d::UnitX()) *
-                                    Eigen::AngleAxisd(-0.2 * deg, Eigen::Vector3d::UnitY()) *
-                                    Eigen::AngleAxisd(0.4 * deg, Eigen::Vector3d::UnitZ()))
-                                       .toRotationMatrix();
-  cv::Mat d1(1, 5, CV_64F), d2(1, 5, CV_64F);
-  for (int i = 0; i < 5; ++i) {
-    d1.at<double>(0, i) = pair.left.distortion[static_cast<std::size_t>(i)];
-    d2.at<double>(0, i) = pair.right.distortion[static_cast<std::size_t>(i)];
-  }
-  const cv::Mat t = (cv::Mat_<double>(3, 1) << -0.05, 0.0008, 0.0003);
+  c.rotation = (Eigen::AngleAxisd(0.3 * deg, Eigen::Vector3d::UnitX()) *
+                Eigen::AngleAxisd(-0.2 * deg, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(0.4 * deg, Eigen::Vector3d::UnitZ()))
+                   .toRotationMatrix();
+  c.translation = {-0.05, 0.0008, 0.0003};
+  const auto lens_matrix = [](const geometry::LensIntrinsics& l) {
+    return to_cv(intrinsics(l.fx, l.fy, l.cx, l.cy));
+  };
+  const auto distortion = [](const geometry::LensIntrinsics& l) {
+    cv::Mat d(1, 5, CV_64F);
+    for (int i = 0; i < 5; ++i) d.at<double>(0, i) = l.distortion[static_cast<std::size_t>(i)];
+    return d;
+  };
+  const cv::Mat t = (cv::Mat_<double>(3, 1) << c.translation.x(), c.translation.y(),
+                     c.translation.z());
   cv::Mat r1, r2, p1, p2, q;
-  cv::stereoRectify(to_cv(pair.left.camera_matrix), d1, to_cv(pair.right.camera_matrix), d2,
-                    cv::Size(kWidth, kHeight), to_cv(rotation), t, r1, r2, p1, p2, q,
-                    cv::CALIB_ZERO_DISPARITY, 0.0);
-  pair.left.rotation = to_eigen3(r1);
-  pair.right.rotation = to_eigen3(r2);
-  pair.left.new_camera_matrix = to_eigen3(p1(cv::Rect(0, 0, 3, 3)));
-  pair.right.new_camera_matrix = to_eigen3(p2(cv::Rect(0, 0, 3, 3)));
-  return pair;
+  cv::stereoRectify(lens_matrix(c.left), distortion(c.left), lens_matrix(c.right),
+                    distortion(c.right), cv::Size(kWidth, kHeight), to_cv(c.rotation), t, r1, r2,
+                    p1, p2, q, cv::CALIB_ZERO_DISPARITY, 0.0);
+  c.rect_left = to_eigen3(r1);
+  c.rect_right = to_eigen3(r2);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j) {
+      c.proj_left(i, j) = p1.at<double>(i, j);
+      c.proj_right(i, j) = p2.at<double>(i, j);
+    }
+  return c;
 }
 
-TEST(RectifyMap, SourceOfIsOpenCVsMap) {
-  const Pair pair = realistic_pair();
-  for (const CameraRectification* camera : {&pair.left, &pair.right}) {
+constexpr geometry::Side kSides[] = {geometry::Side::Left, geometry::Side::Right};
+const char* name(geometry::Side side) { return side == geometry::Side::Left ? "left" : "right"; }
+
+// The reference the grid is fitted to is OpenCV's map; the host's lens model agrees with it.
+TEST(RectifyMap, TheLensModelIsOpenCVsMap) {
+  const geometry::StereoCalibration c = realistic_pair();
+  for (const geometry::Side side : kSides) {
+    const bool left = side == geometry::Side::Left;
+    const geometry::LensIntrinsics& lens = left ? c.left : c.right;
     cv::Mat d(1, 5, CV_64F), map_x, map_y;
-    for (int i = 0; i < 5; ++i) d.at<double>(0, i) = camera->distortion[static_cast<std::size_t>(i)];
-    cv::initUndistortRectifyMap(to_cv(camera->camera_matrix), d, to_cv(camera->rotation),
-                                to_cv(camera->new_camera_matrix), cv::Size(kWidth, kHeight),
-                                CV_32FC1, map_x, map_y);
+    for (int i = 0; i < 5; ++i) d.at<double>(0, i) = lens.distortion[static_cast<std::size_t>(i)];
+    const Eigen::Matrix3d projection = (left ? c.proj_left : c.proj_right).leftCols<3>();
+    cv::initUndistortRectifyMap(to_cv(intrinsics(lens.fx, lens.fy, lens.cx, lens.cy)), d,
+                                to_cv(left ? c.rect_left : c.rect_right), to_cv(projection),
+                                cv::Size(kWidth, kHeight), CV_32FC1, map_x, map_y);
     double worst = 0;
     for (int y = 0; y < kHeight; ++y)
       for (int x = 0; x < kWidth; ++x) {
-        const Eigen::Vector2d s = source_of(*camera, x, y);
+        const Eigen::Vector2d s = geometry::raw_from_rectified(c, side, x, y);
         worst = std::max({worst, std::abs(s.x() - map_x.at<float>(y, x)),
                           std::abs(s.y() - map_y.at<float>(y, x))});
       }
-    EXPECT_LT(worst, 1e-3) << "float maps round to about 3e-5 px";
+    EXPECT_LT(worst, 1e-3) << name(side) << ": float maps round to about 3e-5 px";
   }
 }
 
 TEST(RectifyMap, TheGridFitsARealisticPairWithinAFiftiethOfAPixel) {
-  const Pair pair = realistic_pair();
-  for (const auto& [name, camera] : {std::pair{"left", &pair.left}, std::pair{"right", &pair.right}}) {
-    const GridFit fit = fit_grid(*camera, kWidth, kHeight);
+  const StereoMapFit fit = fit_stereo_map(realistic_pair(), kWidth, kHeight);
+  for (const auto& [side, f] : {std::pair{"left", &fit.left}, std::pair{"right", &fit.right}}) {
     std::printf("%s: max error %.4f px, rms %.4f px, largest shift %.2f px, vertical reach %d rows\n",
-                name, fit.max_error_px, fit.rms_error_px, fit.max_shift_px, fit.vertical_reach);
-    EXPECT_LT(fit.max_error_px, 0.05) << name;  // the goal
-    EXPECT_GT(fit.max_shift_px, 3.0) << name << ": the pair is meant to need rectification";
-    EXPECT_LE(fit.vertical_reach, hls::rect_band_reach(hls::kRectDefaultBandRows)) << name;
-    EXPECT_EQ(fit.saturated_nodes, 0);
+                side, f->max_error_px, f->rms_error_px, f->max_shift_px, f->vertical_reach);
+    EXPECT_LT(f->max_error_px, 0.05) << side;  // the goal
+    EXPECT_GT(f->max_shift_px, 3.0) << side << ": the pair is meant to need rectification";
+    EXPECT_LE(f->vertical_reach, hls::rect_band_reach(hls::kRectDefaultBandRows)) << side;
+    EXPECT_EQ(f->saturated_nodes, 0);
   }
+  EXPECT_EQ(fit.map.left, fit.left.grid);
+  EXPECT_EQ(fit.map.right, fit.right.grid);
 }
 
 TEST(RectifyMap, AnIdealCameraGivesTheIdentityGrid) {
-  CameraRectification ideal;
-  ideal.camera_matrix = ideal.new_camera_matrix = intrinsics(200, 200, 175.5, 143.5);
-  const GridFit fit = fit_grid(ideal, kWidth, kHeight);
-  EXPECT_EQ(fit.grid, hls::RectifyGrid::identity(kWidth, kHeight));
-  EXPECT_LT(fit.max_error_px, 1e-4);
-  EXPECT_EQ(fit.vertical_reach, 0);
+  geometry::StereoCalibration ideal;
+  ideal.left = ideal.right = {200, 200, 175.5, 143.5, {}};
+  ideal.proj_left.leftCols<3>() = intrinsics(200, 200, 175.5, 143.5);
+  ideal.proj_right = ideal.proj_left;
+  ideal.proj_right(0, 3) = -200 * 0.05;
+  const StereoMapFit fit = fit_stereo_map(ideal, kWidth, kHeight);
+  EXPECT_EQ(fit.map, hls::StereoRectifyMap::identity(kWidth, kHeight));
+  EXPECT_LT(fit.max_error_px(), 1e-4);
+  EXPECT_EQ(fit.vertical_reach(), 0);
 }
 
 TEST(RectifyMap, RefusesWhatCannotBeFitted) {
-  CameraRectification bad;
-  bad.distortion[0] = NAN;
-  EXPECT_THROW((void)fit_grid(bad, kWidth, kHeight), std::invalid_argument);
-  bad.distortion[0] = 0;
-  bad.new_camera_matrix.setZero();
-  EXPECT_THROW((void)fit_grid(bad, kWidth, kHeight), std::invalid_argument);
-  EXPECT_THROW((void)fit_grid(CameraRectification{}, 600, 288), std::invalid_argument);
+  geometry::StereoCalibration bad = realistic_pair();
+  bad.right.distortion[0] = NAN;
+  EXPECT_THROW((void)fit_stereo_map(bad, kWidth, kHeight), std::invalid_argument);
+  bad = realistic_pair();
+  bad.proj_left.setZero();
+  EXPECT_THROW((void)fit_grid(bad, geometry::Side::Left, kWidth, kHeight), std::invalid_argument);
+  EXPECT_THROW((void)fit_stereo_map(realistic_pair(), 600, 288), std::invalid_argument);
 }
 
 std::filesystem::path temp_file(const std::string& name) {
@@ -129,9 +143,7 @@ std::filesystem::path temp_file(const std::string& name) {
 }
 
 TEST(RectifyMap, MapFileRoundTripsAndRefusesDamage) {
-  const Pair pair = realistic_pair();
-  const hls::StereoRectifyMap map{fit_grid(pair.left, kWidth, kHeight).grid,
-                                  fit_grid(pair.right, kWidth, kHeight).grid};
+  const hls::StereoRectifyMap map = fit_stereo_map(realistic_pair(), kWidth, kHeight).map;
   const auto path = temp_file("map.bin");
   write_map_file(path, map, kWidth, kHeight);
   EXPECT_EQ(std::filesystem::file_size(path), 14u + 23u * 19u * 8u);

@@ -23,16 +23,19 @@ namespace {
 constexpr char kMagic[8] = {'S', 'W', 'R', 'E', 'C', 'T', '0', '1'};
 constexpr std::size_t kHeaderBytes = sizeof kMagic + 2 + 2 + 1 + 1;
 
-bool finite(const Eigen::Matrix3d& m) { return m.allFinite(); }
-
-void check_camera(const CameraRectification& c) {
-  const bool ok = finite(c.camera_matrix) && finite(c.rotation) && finite(c.new_camera_matrix) &&
-                  std::all_of(c.distortion.begin(), c.distortion.end(),
-                              [](double v) { return std::isfinite(v); });
-  if (!ok) throw std::invalid_argument("rectification::fit_grid: a camera value is not finite");
-  if (std::abs(c.new_camera_matrix.determinant()) < 1e-12 ||
-      std::abs(c.rotation.determinant()) < 1e-12)
-    throw std::invalid_argument("rectification::fit_grid: singular rotation or camera matrix");
+void check_calibration(const geometry::StereoCalibration& c) {
+  const auto finite = [](const geometry::LensIntrinsics& l) {
+    return std::isfinite(l.fx) && std::isfinite(l.fy) && std::isfinite(l.cx) &&
+           std::isfinite(l.cy) &&
+           std::all_of(l.distortion.begin(), l.distortion.end(),
+                       [](double v) { return std::isfinite(v); });
+  };
+  if (!finite(c.left) || !finite(c.right) || !c.rect_left.allFinite() ||
+      !c.rect_right.allFinite() || !c.proj_left.allFinite() || !c.proj_right.allFinite())
+    throw std::invalid_argument("rectification::fit_grid: a calibration value is not finite");
+  if (std::abs(c.proj_left.leftCols<3>().determinant()) < 1e-12 ||
+      std::abs(c.proj_right.leftCols<3>().determinant()) < 1e-12)
+    throw std::invalid_argument("rectification::fit_grid: a rectified projection is singular");
 }
 
 std::int16_t to_node(double coordinate_px, int& saturated) {
@@ -51,22 +54,14 @@ void put_i16(std::string& out, std::int16_t v) { put_u16(out, static_cast<std::u
 
 }  // namespace
 
-Eigen::Vector2d source_of(const CameraRectification& c, double u, double v) {
-  // cv::initUndistortRectifyMap: the ray of (u, v) through (newK R)^-1, then OpenCV's distortion
-  // (rational and thin-prism terms zero) and the raw intrinsics.
-  const Eigen::Vector3d ray = (c.new_camera_matrix * c.rotation).inverse() * Eigen::Vector3d(u, v, 1);
-  const double x = ray.x() / ray.z(), y = ray.y() / ray.z();
-  const auto& [k1, k2, p1, p2, k3] = c.distortion;
-  const double x2 = x * x, y2 = y * y, r2 = x2 + y2, xy2 = 2 * x * y;
-  const double radial = 1 + ((k3 * r2 + k2) * r2 + k1) * r2;
-  const double xd = x * radial + p1 * xy2 + p2 * (r2 + 2 * x2);
-  const double yd = y * radial + p1 * (r2 + 2 * y2) + p2 * xy2;
-  const Eigen::Matrix3d& k = c.camera_matrix;
-  return {k(0, 0) * xd + k(0, 1) * yd + k(0, 2), k(1, 1) * yd + k(1, 2)};
-}
-
-GridFit fit_grid(const CameraRectification& camera, int width, int height) {
-  check_camera(camera);
+GridFit fit_grid(const geometry::StereoCalibration& calibration, geometry::Side side, int width,
+                 int height) {
+  check_calibration(calibration);
+  const bool left = side == geometry::Side::Left;
+  const geometry::LensIntrinsics& lens = left ? calibration.left : calibration.right;
+  const Eigen::Matrix3d& rotation = left ? calibration.rect_left : calibration.rect_right;
+  const Eigen::Matrix3d projection =
+      (left ? calibration.proj_left : calibration.proj_right).leftCols<3>();
   GridFit fit;
   fit.grid = hls::RectifyGrid::identity(width, height);
   if (const auto problem = hls::check_grid(fit.grid, width, height))
@@ -75,14 +70,14 @@ GridFit fit_grid(const CameraRectification& camera, int width, int height) {
   const int nodes = columns * rows;
 
   // OpenCV's full map: the reference the grid is fitted to and measured against.
-  cv::Mat k(3, 3, CV_64F), r(3, 3, CV_64F), p(3, 3, CV_64F), d(1, 5, CV_64F);
+  const cv::Mat k = (cv::Mat_<double>(3, 3) << lens.fx, 0, lens.cx, 0, lens.fy, lens.cy, 0, 0, 1);
+  cv::Mat r(3, 3, CV_64F), p(3, 3, CV_64F), d(1, 5, CV_64F);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      k.at<double>(i, j) = camera.camera_matrix(i, j);
-      r.at<double>(i, j) = camera.rotation(i, j);
-      p.at<double>(i, j) = camera.new_camera_matrix(i, j);
+      r.at<double>(i, j) = rotation(i, j);
+      p.at<double>(i, j) = projection(i, j);
     }
-  for (int i = 0; i < 5; ++i) d.at<double>(0, i) = camera.distortion[static_cast<std::size_t>(i)];
+  for (int i = 0; i < 5; ++i) d.at<double>(0, i) = lens.distortion[static_cast<std::size_t>(i)];
   cv::Mat map_x, map_y;
   cv::initUndistortRectifyMap(k, d, r, p, cv::Size(width, height), CV_32FC1, map_x, map_y);
 
@@ -134,6 +129,14 @@ GridFit fit_grid(const CameraRectification& camera, int width, int height) {
     }
   fit.rms_error_px = std::sqrt(sum_sq / (double(width) * height));
   fit.vertical_reach = hls::rect_vertical_reach(fit.grid, width, height);
+  return fit;
+}
+
+StereoMapFit fit_stereo_map(const geometry::StereoCalibration& calibration, int width,
+                            int height) {
+  StereoMapFit fit{{}, fit_grid(calibration, geometry::Side::Left, width, height),
+                   fit_grid(calibration, geometry::Side::Right, width, height)};
+  fit.map = {fit.left.grid, fit.right.grid};
   return fit;
 }
 

@@ -4,27 +4,15 @@
 // and the map file (docs/rectify-map.md) that the host uploads through the serial link.
 #pragma once
 
-#include <array>
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
-#include <Eigen/Core>
-
+#include "stereowalk/geometry/lens.hpp"
+#include "stereowalk/geometry/stereo_camera.hpp"
 #include "stereowalk/hls/rectify.hpp"
 
 namespace stereowalk::rectification {
-
-// One camera's rectification as cv::initUndistortRectifyMap takes it.
-struct CameraRectification {
-  Eigen::Matrix3d camera_matrix = Eigen::Matrix3d::Identity();  // raw intrinsics K
-  std::array<double, 5> distortion{};                            // k1, k2, p1, p2, k3
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();        // R1 (left) or R2 (right)
-  Eigen::Matrix3d new_camera_matrix = Eigen::Matrix3d::Identity();  // P1's or P2's left 3x3
-};
-
-// The raw image coordinate that rectified pixel (u, v) samples: OpenCV's camera model, the
-// same arithmetic as cv::initUndistortRectifyMap (in double), valid outside the image too.
-Eigen::Vector2d source_of(const CameraRectification& camera, double u, double v);
 
 struct GridFit {
   hls::RectifyGrid grid;
@@ -36,10 +24,22 @@ struct GridFit {
   int saturated_nodes = 0;    // nodes whose coordinate did not fit int16 (clamped)
 };
 
-// The grid that fits the map best in least squares over every pixel (the interpolation is
-// linear in the nodes), rounded to 1/64 px. Throws std::invalid_argument for image sizes the
-// grid cannot hold (hls::check_grid) or non-finite camera values.
-GridFit fit_grid(const CameraRectification& camera, int width, int height);
+// One camera's grid (side) of a calibration: the one that fits OpenCV's map (its lens, R1 or
+// R2, P1 or P2) best in least squares over every pixel (the interpolation is linear in the
+// nodes), rounded to 1/64 px. Throws std::invalid_argument for image sizes the grid cannot
+// hold (hls::check_grid) or a calibration geometry::StereoCamera::check would refuse.
+GridFit fit_grid(const geometry::StereoCalibration& calibration, geometry::Side side, int width,
+                 int height);
+
+// Both cameras' grids: the map RAM's content, with each camera's fit.
+struct StereoMapFit {
+  hls::StereoRectifyMap map;
+  GridFit left, right;
+  int vertical_reach() const { return std::max(left.vertical_reach, right.vertical_reach); }
+  double max_error_px() const { return std::max(left.max_error_px, right.max_error_px); }
+};
+StereoMapFit fit_stereo_map(const geometry::StereoCalibration& calibration, int width,
+                            int height);
 
 // The map file: magic "SWRECT01", width, height (u16 LE), grid columns, rows (u8), then per
 // node in raster order the 8 bytes the map RAM holds (left sx, sy, right sx, sy: int16 LE).
