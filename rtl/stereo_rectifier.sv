@@ -124,8 +124,8 @@ module stereo_rectifier (
   localparam integer IM = IW - 1;       // its magnitude
   localparam integer TW = CB + GS + 2;      // rect_source's rows (16 * coordinate), signed
   localparam integer SW = CB + 2 * GS + 2;  // rect_source's sum (256 * coordinate), signed
-  localparam integer PW = 8 + FB + 1;       // rect_sample's rows (64 * pixel), signed
-  localparam integer QW = 8 + 2 * FB + 2;   // rect_sample's sum (4096 * pixel), signed
+  localparam integer PW = 8 + FB + 1;       // rect_sample's rows (64 * pixel)
+  localparam integer QW = 8 + 2 * FB + 2;   // rect_sample's sum (4096 * pixel)
 
   input  logic                   clk_i;
   input  logic                   rst_ni;
@@ -334,22 +334,22 @@ module stereo_rectifier (
 
   logic [4*NodeBits-1:0] m1;  // bank {py, px} read data (stage 1), bank b at b * NodeBits
   for (genvar b = 0; b < 4; b++) begin : g_map_bank
-    localparam integer Px = b % 2;
-    localparam integer Py = b / 2;
+    localparam integer MapPx = b % 2;
+    localparam integer MapPy = b / 2;
     logic [NodeBits-1:0] map_mem [MapBankDepth];
-    logic [NodeBits-1:0] rd_q;
-    logic [GxhBits-1:0]  rd_gxh;
-    logic [GyhBits-1:0]  rd_gyh;
-    logic                we;
-    assign rd_gxh = (Px == 0) ? GxhBits'(i_gx1 >> 1) : GxhBits'(i_gx >> 1);
-    assign rd_gyh = (Py == 0) ? GyhBits'(i_gy1 >> 1) : GyhBits'(i_gy >> 1);
-    assign we = map_wr_i && mw_in_grid && mw_gx[0] == Px[0] && mw_gy[0] == Py[0];
+    logic [NodeBits-1:0] map_rd_q;
+    logic [GxhBits-1:0]  map_rd_gxh;
+    logic [GyhBits-1:0]  map_rd_gyh;
+    logic                map_we;
+    assign map_rd_gxh = (MapPx == 0) ? GxhBits'(i_gx1 >> 1) : GxhBits'(i_gx >> 1);
+    assign map_rd_gyh = (MapPy == 0) ? GyhBits'(i_gy1 >> 1) : GyhBits'(i_gy >> 1);
+    assign map_we     = map_wr_i && mw_in_grid && mw_gx[0] == MapPx[0] && mw_gy[0] == MapPy[0];
     always_ff @(posedge clk_i) begin
       for (int k = 0; k < STEREO_RECT_MAP_NODE_BYTES; k++)
-        if (we && mw_lane == LaneBits'(k)) map_mem[mw_addr][8*k+:8] <= map_wdata_i;
-      if (adv_f) rd_q <= map_mem[{active_q, rd_gyh, rd_gxh}];
+        if (map_we && mw_lane == LaneBits'(k)) map_mem[mw_addr][8*k+:8] <= map_wdata_i;
+      if (adv_f) map_rd_q <= map_mem[{active_q, map_rd_gyh, map_rd_gxh}];
     end
-    assign m1[b*NodeBits+:NodeBits] = rd_q;
+    assign m1[b*NodeBits+:NodeBits] = map_rd_q;
   end
 
   // ---- Stage 1: rect_source's rows, top = 16 n00 + fx (n10 - n00) -------------------------
@@ -408,16 +408,16 @@ module stereo_rectifier (
   logic [4*TW-1:0] top1, bot1;  // coordinate c at c * TW
   for (genvar c = 0; c < 4; c++) begin : g_src_rows  // left sx, left sy, right sx, right sy
     // Sign extension by replication (Yosys 0.23 does not sign-extend N'(signed)).
-    logic signed [TW-1:0] e00, e10, e01, e11, fxs, t, bt;
-    assign e00 = {{(TW - CB){n00[CB*c+CB-1]}}, n00[CB*c+:CB]};
-    assign e10 = {{(TW - CB){n10[CB*c+CB-1]}}, n10[CB*c+:CB]};
-    assign e01 = {{(TW - CB){n01[CB*c+CB-1]}}, n01[CB*c+:CB]};
-    assign e11 = {{(TW - CB){n11[CB*c+CB-1]}}, n11[CB*c+:CB]};
-    assign fxs = {{(TW - GS){1'b0}}, fx1_q};
-    assign t   = (e00 <<< GS) + fxs * (e10 - e00);
-    assign bt  = (e01 <<< GS) + fxs * (e11 - e01);
-    assign top1[c*TW+:TW] = t;
-    assign bot1[c*TW+:TW] = bt;
+    logic signed [TW-1:0] s1_e00, s1_e10, s1_e01, s1_e11, s1_fx, s1_top, s1_bot;
+    assign s1_e00 = {{(TW - CB){n00[CB*c+CB-1]}}, n00[CB*c+:CB]};
+    assign s1_e10 = {{(TW - CB){n10[CB*c+CB-1]}}, n10[CB*c+:CB]};
+    assign s1_e01 = {{(TW - CB){n01[CB*c+CB-1]}}, n01[CB*c+:CB]};
+    assign s1_e11 = {{(TW - CB){n11[CB*c+CB-1]}}, n11[CB*c+:CB]};
+    assign s1_fx  = {{(TW - GS){1'b0}}, fx1_q};
+    assign s1_top = (s1_e00 <<< GS) + s1_fx * (s1_e10 - s1_e00);
+    assign s1_bot = (s1_e01 <<< GS) + s1_fx * (s1_e11 - s1_e01);
+    assign top1[c*TW+:TW] = s1_top;
+    assign bot1[c*TW+:TW] = s1_bot;
   end
 
   // ---- Stage 2: s = (16 top + fy (bottom - top) + 128) >> 8 ---------------------------------
@@ -440,15 +440,15 @@ module stereo_rectifier (
 
   logic [4*CB-1:0] s2;  // coordinate c at c * CB
   for (genvar c = 0; c < 4; c++) begin : g_src_sum
-    logic signed [SW-1:0] t, bt, fys, sum;
-    logic                 unused_sum;
-    assign t   = {{(SW - TW){top2_q[c*TW+TW-1]}}, top2_q[c*TW+:TW]};
-    assign bt  = {{(SW - TW){bot2_q[c*TW+TW-1]}}, bot2_q[c*TW+:TW]};
-    assign fys = {{(SW - GS){1'b0}}, fy2_q};
-    assign sum = (t <<< GS) + fys * (bt - t) + SW'(1 << (2 * GS - 1));
+    logic signed [SW-1:0] s2_top, s2_bot, s2_fy, s2_sum;
+    logic                 unused_s2_sum;
+    assign s2_top = {{(SW - TW){top2_q[c*TW+TW-1]}}, top2_q[c*TW+:TW]};
+    assign s2_bot = {{(SW - TW){bot2_q[c*TW+TW-1]}}, bot2_q[c*TW+:TW]};
+    assign s2_fy  = {{(SW - GS){1'b0}}, fy2_q};
+    assign s2_sum = (s2_top <<< GS) + s2_fy * (s2_bot - s2_top) + SW'(1 << (2 * GS - 1));
     // A convex combination of int16 nodes: the coordinate fits CB bits.
-    assign s2[c*CB+:CB] = sum[2*GS+:CB];
-    assign unused_sum = ^{sum[2*GS-1:0], sum[SW-1:2*GS+CB]};
+    assign s2[c*CB+:CB] = s2_sum[2*GS+:CB];
+    assign unused_s2_sum = ^{s2_sum[2*GS-1:0], s2_sum[SW-1:2*GS+CB]};
   end
 
   // ---- Stage 3: clamps, band read -----------------------------------------------------------
@@ -497,8 +497,8 @@ module stereo_rectifier (
     logic [IW-1:0] xi, xi1, yi, yi1;
     logic [IM-1:0] c0, c1, r0, r1;
     logic [IM-1:0] col0, col1, row0, row1;
-    logic [FB-1:0] fx_q, fy_q;  // sample weights
-    logic [3:0]    sel_q;
+    logic [FB-1:0] s4_wx_q, s4_wy_q;  // sample weights
+    logic [3:0]    s4_sel_q;
     logic [CB-1:0] sx, sy;
     assign sx  = s3_q[2*k*CB+:CB];
     assign sy  = s3_q[(2*k+1)*CB+:CB];
@@ -518,40 +518,40 @@ module stereo_rectifier (
 
     always_ff @(posedge clk_i) begin
       if (adv_f) begin
-        fx_q  <= sx[FB-1:0];
-        fy_q  <= sy[FB-1:0];
-        sel_q <= {r1[0], r0[0], c1[0], c0[0]};
+        s4_wx_q  <= sx[FB-1:0];
+        s4_wy_q  <= sy[FB-1:0];
+        s4_sel_q <= {r1[0], r0[0], c1[0], c0[0]};
       end
     end
-    assign wx4[k*FB+:FB] = fx_q;
-    assign wy4[k*FB+:FB] = fy_q;
-    assign sel4[4*k+:4]  = sel_q;
+    assign wx4[k*FB+:FB] = s4_wx_q;
+    assign wy4[k*FB+:FB] = s4_wy_q;
+    assign sel4[4*k+:4]  = s4_sel_q;
 
     for (genvar b = 0; b < 4; b++) begin : g_band_bank
-      localparam integer Px = b % 2;
-      localparam integer Py = b / 2;
+      localparam integer BandPx = b % 2;
+      localparam integer BandPy = b / 2;
       logic [7:0]              band_mem [BandDepth];
-      logic [IM-1:0]           col, row;
-      logic [7:0]              rd_q;
-      logic [BandAddrBits-1:0] raddr;
-      logic [BandAddrBits-1:0] waddr;
-      logic                    we;
-      logic                    unused_band;
-      assign col   = (Px == 0) ? col0 : col1;
-      assign row   = (Py == 0) ? row0 : row1;
-      assign raddr = {ColhBits'(col >> 1), row[SlotBits-1:1]};
-      assign waddr = {ColhBits'(wr_x >> 1), wr_y[SlotBits-1:1]};
-      assign we = (start || accept) && wr_x[0] == Px[0] && wr_y[0] == Py[0];
-      assign unused_band = ^{col, row};
+      logic [IM-1:0]           band_col, band_row;
+      logic [7:0]              band_rd_q;
+      logic [BandAddrBits-1:0] band_raddr;
+      logic [BandAddrBits-1:0] band_waddr;
+      logic                    band_we;
+      logic                    unused_band_addr;
+      assign band_col   = (BandPx == 0) ? col0 : col1;
+      assign band_row   = (BandPy == 0) ? row0 : row1;
+      assign band_raddr = {ColhBits'(band_col >> 1), band_row[SlotBits-1:1]};
+      assign band_waddr = {ColhBits'(wr_x >> 1), wr_y[SlotBits-1:1]};
+      assign band_we    = (start || accept) && wr_x[0] == BandPx[0] && wr_y[0] == BandPy[0];
+      assign unused_band_addr = ^{band_col, band_row};
       always_ff @(posedge clk_i) begin
-        if (we) band_mem[waddr] <= cam_pix[8*k+:8];
-        if (adv_f) rd_q <= band_mem[raddr];
+        if (band_we) band_mem[band_waddr] <= cam_pix[8*k+:8];
+        if (adv_f) band_rd_q <= band_mem[band_raddr];
       end
-      assign b4[32*k+8*b+:8] = rd_q;
+      assign b4[32*k+8*b+:8] = band_rd_q;
     end
   end
 
-  // ---- Stage 4: rect_sample's rows, top = 64 p00 + wx (p10 - p00) ---------------------------
+  // ---- Stage 4: rect_sample's rows, top = (64 - wx) p00 + wx p10 -----------------------------
   logic x0_4_q, y0_4_q, last4_q;
   always_ff @(posedge clk_i) begin
     if (adv_f) begin
@@ -563,28 +563,26 @@ module stereo_rectifier (
 
   logic [2*PW-1:0] ptop4, pbot4;  // camera k at k * PW
   for (genvar k = 0; k < 2; k++) begin : g_sample_rows
-    logic [7:0]           p00, p10, p01, p11;
-    logic signed [PW-1:0] a00, a10, a01, a11, wxs, t, bt;
-    logic [3:0]  sel;
-    logic [31:0] bk;
-    assign sel = sel4[4*k+:4];
-    assign bk  = b4[32*k+:32];
-    assign p00 = bk[{sel[2], sel[0]}*8+:8];
-    assign p10 = bk[{sel[2], sel[1]}*8+:8];
-    assign p01 = bk[{sel[3], sel[0]}*8+:8];
-    assign p11 = bk[{sel[3], sel[1]}*8+:8];
-    assign a00 = {{(PW - 8){1'b0}}, p00};
-    assign a10 = {{(PW - 8){1'b0}}, p10};
-    assign a01 = {{(PW - 8){1'b0}}, p01};
-    assign a11 = {{(PW - 8){1'b0}}, p11};
-    assign wxs = {{(PW - FB){1'b0}}, wx4[k*FB+:FB]};
-    assign t   = (a00 <<< FB) + wxs * (a10 - a00);
-    assign bt  = (a01 <<< FB) + wxs * (a11 - a01);
-    assign ptop4[k*PW+:PW] = t;
-    assign pbot4[k*PW+:PW] = bt;
+    logic [7:0]    s4_p00, s4_p10, s4_p01, s4_p11;
+    logic [PW-1:0] s4_wx, s4_wx_c, s4_top, s4_bot;
+    logic [3:0]    s4_sel;
+    logic [31:0]   s4_bank;
+    assign s4_sel  = sel4[4*k+:4];
+    assign s4_bank = b4[32*k+:32];
+    assign s4_p00  = s4_bank[{s4_sel[2], s4_sel[0]}*8+:8];
+    assign s4_p10  = s4_bank[{s4_sel[2], s4_sel[1]}*8+:8];
+    assign s4_p01  = s4_bank[{s4_sel[3], s4_sel[0]}*8+:8];
+    assign s4_p11  = s4_bank[{s4_sel[3], s4_sel[1]}*8+:8];
+    // Unsigned, as written in rect_sample (the weights and pixels are never negative).
+    assign s4_wx   = {{(PW - FB){1'b0}}, wx4[k*FB+:FB]};
+    assign s4_wx_c = PW'(1 << FB) - s4_wx;
+    assign s4_top  = s4_wx_c * {{(PW - 8){1'b0}}, s4_p00} + s4_wx * {{(PW - 8){1'b0}}, s4_p10};
+    assign s4_bot  = s4_wx_c * {{(PW - 8){1'b0}}, s4_p01} + s4_wx * {{(PW - 8){1'b0}}, s4_p11};
+    assign ptop4[k*PW+:PW] = s4_top;
+    assign pbot4[k*PW+:PW] = s4_bot;
   end
 
-  // ---- Stage 5: out = (64 top + wy (bottom - top) + 2048) >> 12 -----------------------------
+  // ---- Stage 5: out = ((64 - wy) top + wy bottom + 2048) >> 12 ------------------------------
   logic [2*PW-1:0] ptop5_q, pbot5_q;
   logic [2*FB-1:0] wy5_q;
   logic            x0_5_q, y0_5_q, last5_q;
@@ -601,14 +599,15 @@ module stereo_rectifier (
 
   logic [15:0] pix5;  // camera k at 8 k
   for (genvar k = 0; k < 2; k++) begin : g_sample_sum
-    logic signed [QW-1:0] t, bt, wys, sum;
-    logic                 unused_sum;
-    assign t   = {{(QW - PW){ptop5_q[k*PW+PW-1]}}, ptop5_q[k*PW+:PW]};
-    assign bt  = {{(QW - PW){pbot5_q[k*PW+PW-1]}}, pbot5_q[k*PW+:PW]};
-    assign wys = {{(QW - FB){1'b0}}, wy5_q[k*FB+:FB]};
-    assign sum = (t <<< FB) + wys * (bt - t) + QW'(1 << (2 * FB - 1));
-    assign pix5[8*k+:8] = sum[2*FB+:8];  // <= 255 (rect_sample)
-    assign unused_sum = ^{sum[2*FB-1:0], sum[QW-1:2*FB+8]};
+    logic [QW-1:0] s5_top, s5_bot, s5_wy, s5_wy_c, s5_sum;
+    logic          unused_s5_sum;
+    assign s5_top  = {{(QW - PW){1'b0}}, ptop5_q[k*PW+:PW]};
+    assign s5_bot  = {{(QW - PW){1'b0}}, pbot5_q[k*PW+:PW]};
+    assign s5_wy   = {{(QW - FB){1'b0}}, wy5_q[k*FB+:FB]};
+    assign s5_wy_c = QW'(1 << FB) - s5_wy;
+    assign s5_sum  = s5_wy_c * s5_top + s5_wy * s5_bot + QW'(1 << (2 * FB - 1));
+    assign pix5[8*k+:8] = s5_sum[2*FB+:8];  // <= 255 (rect_sample)
+    assign unused_s5_sum = ^{s5_sum[2*FB-1:0], s5_sum[QW-1:2*FB+8]};
   end
 
   // ---- Stage 6: output register ---------------------------------------------------------------

@@ -113,8 +113,9 @@ foreach(_bt656 "test_bt656_formatter;352;288;${STEREOWALK_WINDOW};2048"
 endforeach()
 
 # ---- The rectifier (test_rectifier, test_rectifier_band8) ---------------------------------------
-# stereo_rectifier on its own at 64x40 with the default band (16 line buffers) and with 8, against
-# hls::rectify; the sizes are -G parameters and STEREOWALK_TB_* definitions of one testbench.
+# stereo_rectifier on its own at 64x40 with the default band (16 line buffers) and with 8, and
+# at the engine's 352x288, against hls::rectify; the sizes are -G parameters and STEREOWALK_TB_*
+# definitions of one testbench.
 # (No LutFile: the module has no rsqrt table.)
 set(_rtl_rectifier_args ${_rtl_verilator_args})
 list(FILTER _rtl_rectifier_args EXCLUDE REGEX "^-GLutFile=")
@@ -136,3 +137,4 @@ function(stereowalk_rtl_rectifier_test name width height band)
 endfunction()
 stereowalk_rtl_rectifier_test(test_rectifier 64 40 16)
 stereowalk_rtl_rectifier_test(test_rectifier_band8 64 40 8)
+stereowalk_rtl_rectifier_test(test_rectifier_cif 352 288 16)
