@@ -4,3 +4,10 @@ target_link_libraries(test_rectification PRIVATE stereowalk_rectification stereo
                       opencv_core opencv_imgproc opencv_calib3d GTest::gtest_main
                       stereowalk_test_warnings)
 gtest_discover_tests(test_rectification TEST_PREFIX rectification. DISCOVERY_TIMEOUT 60)
+
+# The chain on rendered real cameras: calibration, the grid, the engine's rectifier, accuracy.
+add_executable(test_rectified_scenes test_rectified_scenes.cpp)
+target_link_libraries(test_rectified_scenes PRIVATE stereowalk_rectification stereowalk_calibration
+                      stereowalk_scene stereowalk_eval stereowalk_hls GTest::gtest_main
+                      stereowalk_test_warnings)
+gtest_discover_tests(test_rectified_scenes TEST_PREFIX rectification. DISCOVERY_TIMEOUT 60)
