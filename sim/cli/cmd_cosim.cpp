@@ -1,18 +1,21 @@
 // `stereowalk cosim`: the Verilated engine RTL against the model, frame by frame.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "board_script_host.hpp"
+#include "camera_option.hpp"
 #include "commands.hpp"
 #include "engine_config.hpp"
 #include "link_script.hpp"
 #include "stereowalk/board/board.hpp"
 #include "stereowalk/link/link_client.hpp"
 #include "stereowalk/cosim/engine_cosim.hpp"
+#include "stereowalk/rectification/map_upload.hpp"
 #include "stereowalk/io/image_io.hpp"
 #include "stereowalk/scene/renderer.hpp"
 #include "stereowalk/scene/scenes.hpp"
@@ -23,7 +26,7 @@ namespace {
 
 struct CosimCliOptions {
   std::optional<std::uint64_t> seed;
-  std::filesystem::path left, right, config, trace, link_script;
+  std::filesystem::path left, right, config, trace, link_script, camera;
   int frames = 1;
   double stall_prob = 0.0;
   std::int64_t reset_at = -1;
@@ -39,6 +42,9 @@ std::vector<cosim::FramePair> input_frames(const CosimCliOptions& o,
   std::vector<cosim::FramePair> frames;
   if (o.seed) {
     scene::CameraRig rig = scene::make_head_rig();
+    // With --camera the scenes are filmed by the simulator's real (distorted) cameras, the raw
+    // images the calibration is for.
+    if (!o.camera.empty()) rig.real = scene::RealCameras{};
     if (rig.width != g.width || rig.height != g.height)
       throw InputError("the scene camera is " + std::to_string(rig.width) + "x" +
                        std::to_string(rig.height) + ", the engine " + std::to_string(g.width) +
@@ -69,6 +75,8 @@ int run_cosim(const CosimCliOptions& o) {
                      o.config.string() + " asks for " + std::to_string(config.window));
   if (auto problem = config.params.check(g.width, g.height, g.window)) throw InputError(*problem);
   const std::vector<cosim::FramePair> frames = input_frames(o, g);
+  std::optional<CameraRectification> rect;
+  if (!o.camera.empty()) rect = load_camera_rectification(o.camera, g.width, g.height);
 
   cosim::CosimOptions co;
   co.seed = o.seed.value_or(1);
@@ -84,7 +92,12 @@ int run_cosim(const CosimCliOptions& o) {
   int link_refused = 0;
   if (o.link_script.empty()) {
     cosim::EngineCosim sim(co);
-    report = sim.run(frames, cosim::parameter_writes(config.params));
+    std::vector<cosim::ScheduledWrite> writes = cosim::parameter_writes(config.params);
+    if (rect) {
+      const auto map = cosim::map_writes(rect->fit.map);
+      writes.insert(writes.end(), map.begin(), map.end());
+    }
+    report = sim.run(frames, writes);
   } else {
     // The frames stream through the simulated board while the host's client applies the
     // script through the firmware; the configuration goes first, as one commit.
@@ -97,6 +110,10 @@ int run_cosim(const CosimCliOptions& o) {
       std::vector<std::pair<std::uint8_t, std::uint8_t>> set;
       for (const auto& w : cosim::parameter_writes(config.params)) set.emplace_back(w.address, w.value);
       client.commit(set);
+    }
+    if (rect) {  // through the firmware: MAP_WRITEs, the swap, RECT_CTRL.ENABLE committed
+      rectification::upload_map(client, rect->fit.map, g.width, g.height);
+      rectification::set_rectification(client, true);
     }
     board.start_frames(static_cast<int>(frames.size()),
                        [&frames](int k) { return frames[static_cast<std::size_t>(k)]; });
@@ -144,12 +161,17 @@ int run_cosim(const CosimCliOptions& o) {
         {"sim_frames_per_second", fps},
         {"ok", ok},
         {"per_frame", per_frame}};
+    if (rect) j["rectification"] = rectification_json(*rect);
     if (!o.link_script.empty()) {
       j["link_responses"] = link_responses;
       j["link_refused"] = link_refused;
     }
     std::printf("%s\n", j.dump().c_str());
   } else {
+    if (rect)
+      std::printf("cosim: rectified through %s (grid %.3f px from OpenCV's map at most, rows up "
+                  "to %d away)\n",
+                  o.camera.string().c_str(), rect->fit.max_error_px(), rect->fit.vertical_reach());
     for (const auto& f : report.frames) {
       std::printf("cosim: frame %u (input %d, mode %d): %lld mismatches%s, %llu cycles "
                   "(%.3f per pixel)\n",
@@ -208,6 +230,10 @@ void add_cosim_command(CLI::App& app) {
                   "Camera clocks without a pixel between frames (default 64)")
       ->check(CLI::Range(0, 10000000));
   cmd->add_option("--config", opts->config, "JSON file of stereo parameters, written over the bus");
+  cmd->add_option("--camera", opts->camera,
+                  "camera.yaml with a calibration: its rectification map is written into the "
+                  "engine's map RAM and frames are rectified (with --seed the scenes are filmed "
+                  "by the simulator's real cameras)");
   cmd->add_option("--trace", opts->trace,
                   "Write an FST waveform (GTKWave opens it); no RAM contents, ~10 kB per cycle");
   cmd->add_option("--trace-start", opts->trace_start, "First cycle in the waveform (default 0)");

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "camera_option.hpp"
 #include "commands.hpp"
 #include "engine_config.hpp"
 #ifdef STEREOWALK_HAS_RTL
@@ -17,6 +18,7 @@
 #endif
 #include "stereowalk/eval/metrics.hpp"
 #include "stereowalk/eval/opencv_baselines.hpp"
+#include "stereowalk/hls/rectify.hpp"
 #include "stereowalk/hls/stereo_model.hpp"
 #include "stereowalk/io/atomic_file.hpp"
 #include "stereowalk/io/image_io.hpp"
@@ -27,7 +29,7 @@ namespace stereowalk::cli {
 namespace {
 
 struct MatchOptions {
-  std::filesystem::path left, right, out, config, ground_truth;
+  std::filesystem::path left, right, out, config, ground_truth, camera;
   int min_reliability = -1;
   int repeat = 1;
   int threads = 0;
@@ -35,14 +37,16 @@ struct MatchOptions {
   bool json = false;
 };
 
-// One frame through the Verilated engine RTL (parameters written over its bus), as decoded
-// from its video stream. Its own check against the model must pass.
+// One frame through the Verilated engine RTL (parameters, and the rectification map if any,
+// written over its bus), as decoded from its video stream. Its own check against the model
+// must pass.
 hls::DisparityFrame run_rtl(const Plane<std::uint8_t>& left, const Plane<std::uint8_t>& right,
-                            const EngineConfig& config) {
+                            const EngineConfig& config, const hls::StereoRectifyMap* map) {
 #ifndef STEREOWALK_HAS_RTL
   (void)left;
   (void)right;
   (void)config;
+  (void)map;
   throw InputError("--engine rtl: this build has no RTL (configured with -DSTEREOWALK_RTL=OFF)");
 #else
   const cosim::EngineGeometry g = cosim::engine_geometry();
@@ -56,8 +60,12 @@ hls::DisparityFrame run_rtl(const Plane<std::uint8_t>& left, const Plane<std::ui
                      std::to_string(g.window) + ", the configuration asks for " +
                      std::to_string(config.window));
   cosim::EngineCosim sim(cosim::CosimOptions{});
-  const cosim::CosimReport report =
-      sim.run({{left, right}}, cosim::parameter_writes(config.params));
+  std::vector<cosim::ScheduledWrite> writes = cosim::parameter_writes(config.params);
+  if (map) {
+    const auto rect = cosim::map_writes(*map);
+    writes.insert(writes.end(), rect.begin(), rect.end());
+  }
+  const cosim::CosimReport report = sim.run({{left, right}}, writes);
   if (!report.ok() || report.frames.size() != 1)
     throw std::runtime_error("the engine RTL's frame differs from the model (" +
                              std::to_string(report.mismatches()) + " pixels; run stereowalk "
@@ -91,6 +99,8 @@ void run_match(const MatchOptions& o) {
                      std::to_string(right.height()));
   if (auto problem = config.params.check(left.width(), left.height(), config.window))
     throw InputError(o.left.string() + ": " + *problem);
+  std::optional<CameraRectification> rect;
+  if (!o.camera.empty()) rect = load_camera_rectification(o.camera, left.width(), left.height());
   std::optional<Plane<float>> truth;
   if (!o.ground_truth.empty()) {
     truth = io::read_pfm(o.ground_truth);
@@ -98,12 +108,28 @@ void run_match(const MatchOptions& o) {
       throw InputError(o.ground_truth.string() + ": ground truth size differs from the images");
   }
 
+  // With --camera the engine rectifies first (the model: hls::rectify, the RTL's stage; the
+  // RTL: its rectifier, the map written over the bus), and is timed with it.
   hls::DisparityFrame frame;
+  Plane<std::uint8_t> rect_left, rect_right;
   const double compute_ms = median_ms(o.repeat, [&] {
-    frame = o.engine == "rtl" ? run_rtl(left, right, config)
-                              : hls::compute_disparity(left, right, config.params, config.window,
-                                                       o.threads);
+    if (o.engine == "rtl") {
+      frame = run_rtl(left, right, config, rect ? &rect->fit.map : nullptr);
+      return;
+    }
+    if (rect) {
+      rect_left = hls::rectify(left, rect->fit.map.left);
+      rect_right = hls::rectify(right, rect->fit.map.right);
+    }
+    frame = hls::compute_disparity(rect ? rect_left : left, rect ? rect_right : right,
+                                   config.params, config.window, o.threads);
   });
+  if (rect && o.engine == "rtl") {  // the images the RTL matched, for the outputs
+    rect_left = hls::rectify(left, rect->fit.map.left);
+    rect_right = hls::rectify(right, rect->fit.map.right);
+  }
+  // What the matcher saw: the overview shows it.
+  const Plane<std::uint8_t>& seen = rect ? rect_left : left;
   std::optional<double> stereobm_ms;
   if (o.repeat > 1) {
     // OpenCV's StereoBM on the same images and range, same window, same number of runs.
@@ -149,7 +175,7 @@ void run_match(const MatchOptions& o) {
   Plane<io::Rgb> overview(3 * left.width(), left.height());
   for (int y = 0; y < left.height(); ++y)
     for (int x = 0; x < left.width(); ++x) {
-      const std::uint8_t l = left.at(x, y), r = frame.reliability.at(x, y);
+      const std::uint8_t l = seen.at(x, y), r = frame.reliability.at(x, y);
       overview.at(x, y) = {l, l, l};
       overview.at(x + left.width(), y) = colour.at(x, y);
       overview.at(x + 2 * left.width(), y) = {r, r, r};
@@ -161,6 +187,10 @@ void run_match(const MatchOptions& o) {
   outputs.add("overview.png", [&](const auto& p) { io::write_png(p, overview); });
   outputs.add("reliability.png", [&](const auto& p) { io::write_png(p, frame.reliability); });
   outputs.add("flags.png", [&](const auto& p) { io::write_png(p, frame.flags); });
+  if (rect) {
+    outputs.add("rectified_left.png", [&](const auto& p) { io::write_png(p, rect_left); });
+    outputs.add("rectified_right.png", [&](const auto& p) { io::write_png(p, rect_right); });
+  }
   outputs.commit();
 
   std::optional<eval::DisparityMetrics> m;
@@ -182,6 +212,7 @@ void run_match(const MatchOptions& o) {
       j["opencv_stereobm_ms"] = *stereobm_ms;
       j["speed_ratio_vs_stereobm"] = *stereobm_ms / compute_ms;
     }
+    if (rect) j["rectification"] = rectification_json(*rect);
     if (m) j["ground_truth"] = {{"bad1", m->bad1}, {"bad2", m->bad2}, {"density", m->density},
                                 {"rms_subpixel", m->rms}};
     std::printf("%s\n", j.dump().c_str());
@@ -195,13 +226,19 @@ void run_match(const MatchOptions& o) {
     std::printf("match: OpenCV StereoBM on the same images: %.2f ms per frame (model is %.2fx "
                 "its speed)\n",
                 *stereobm_ms, *stereobm_ms / compute_ms);
+  if (rect)
+    std::printf("match: rectified through %s's calibration: the engine's grid is %.3f px from "
+                "OpenCV's map at most, rows up to %d away (the band reaches %d)\n",
+                o.camera.string().c_str(), rect->fit.max_error_px(), rect->fit.vertical_reach(),
+                hls::rect_band_reach(hls::kRectDefaultBandRows));
   if (m)
     std::printf("match: against %s: bad-1 %.2f%%, bad-2 %.2f%%, density %.1f%%, sub-pixel RMS "
                 "%.3f px\n",
                 o.ground_truth.string().c_str(), 100 * m->bad1, 100 * m->bad2, 100 * m->density,
                 m->rms);
-  std::printf("match: wrote disparity.pfm, disparity.png, reliability.png, flags.png, overview.png to %s\n",
-              o.out.string().c_str());
+  std::printf("match: wrote disparity.pfm, disparity.png, reliability.png, flags.png, "
+              "overview.png%s to %s\n",
+              rect ? ", rectified_left.png, rectified_right.png" : "", o.out.string().c_str());
 }
 
 }  // namespace
@@ -231,6 +268,10 @@ void add_match_command(CLI::App& app) {
   cmd->add_option("--threads", opts->threads, "Threads (0 = all cores)")->check(CLI::Range(0, 256));
   cmd->add_option("--ground-truth", opts->ground_truth,
                   "Ground-truth disparity PFM: also print bad-1, bad-2, density, sub-pixel RMS");
+  cmd->add_option("--camera", opts->camera,
+                  "camera.yaml with a calibration (stereowalk calibrate): the images are raw, "
+                  "the engine rectifies them first (its grid and bilinear stage); without it "
+                  "they must be rectified already");
   cmd->add_flag("--json", opts->json, "Print one JSON line instead of text");
   cmd->callback([opts] { run_match(*opts); });
 }

@@ -6,13 +6,16 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "camera_option.hpp"
 #include "commands.hpp"
+#include "stereowalk/board/fpga.hpp"
 #include "stereowalk/io/atomic_file.hpp"
 #include "stereowalk/io/io_error.hpp"
 #include "stereowalk/mapping/map_files.hpp"
@@ -35,7 +38,7 @@ struct NavOptions {
   int snapshot_every = 30;
   int supersample = 2;
   int video_every = 3;  // camera frames per video frame (10 frames/s: plays in real time)
-  std::filesystem::path out;
+  std::filesystem::path out, camera;
   bool json = false;
   bool scan_match = false;
   bool odometry_only = false;
@@ -101,6 +104,12 @@ void run_nav(const NavOptions& o) {
   settings.supersample = o.supersample;
   settings.correct_odometry = o.scan_match;
   settings.register_views = !o.odometry_only && !o.scan_match;
+  std::optional<CameraRectification> rect;
+  if (!o.camera.empty()) {
+    const board::EngineShape shape = board::engine_shape();
+    rect = load_camera_rectification(o.camera, shape.width, shape.height);
+    settings.calibrated_camera = rect->camera;
+  }
   nav::NavRun run(world, settings);
 
   io::OutputSet outputs(o.out.empty() ? std::filesystem::path(".") : o.out);
@@ -245,6 +254,10 @@ void add_nav_command(CLI::App& app) {
                   "Render samples per pixel side (1: 4x faster, more aliasing in the images)")
       ->check(CLI::Range(1, 8));
   cmd->add_option("--out", opts->out, "Write metrics, trajectory, map and snapshots here");
+  cmd->add_option("--camera", opts->camera,
+                  "camera.yaml with a calibration of the simulator's real cameras (stereowalk "
+                  "calibrate on render --checkerboard pairs): the robot films raw, distorted "
+                  "images and the FPGA rectifies them through this calibration's grid");
   cmd->add_flag("--json", opts->json, "Print the metrics as one JSON line");
   CLI::Option* odometry_only = cmd->add_flag(
       "--odometry-only", opts->odometry_only,

@@ -5,7 +5,7 @@ add_library(stereowalk_nav_head src/stereo_head.cpp)
 target_include_directories(stereowalk_nav_head PUBLIC include)
 target_link_libraries(stereowalk_nav_head PUBLIC stereowalk_board stereowalk_cosim_types
   stereowalk_camera stereowalk_link stereowalk_hls
-  PRIVATE stereowalk_regmap stereowalk_video stereowalk_warnings)
+  PRIVATE stereowalk_regmap stereowalk_video stereowalk_rectification stereowalk_warnings)
 
 # The closed navigation loop: worlds (YAML, random), the robot, the renderer, the engine model,
 # the video stream, and the host's perception, mapping and planning, frame by frame.
@@ -14,4 +14,5 @@ target_include_directories(stereowalk_nav PUBLIC include)
 target_link_libraries(stereowalk_nav PUBLIC stereowalk_scene stereowalk_mapping stereowalk_planning
   stereowalk_hls stereowalk_nav_head stereowalk_robot stereowalk_perception
   PRIVATE stereowalk_kinematics stereowalk_video
-  stereowalk_geometry stereowalk_io opencv_core opencv_imgproc opencv_videoio stereowalk_warnings)
+  stereowalk_geometry stereowalk_io stereowalk_rectification stereowalk_board opencv_core
+  opencv_imgproc opencv_videoio stereowalk_warnings)

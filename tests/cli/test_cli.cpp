@@ -283,6 +283,35 @@ TEST_F(CliTest, RenderWithRealCameras) {
   EXPECT_FALSE(fs::exists(dir_ / "f"));
 }
 
+// Raw images of the real cameras matched with --camera (their true calibration): the engine
+// rectifies first and comes close to the rectified truth; without it the raw pair is wrong
+// nearly everywhere. A camera.yaml without a calibration is refused.
+TEST_F(CliTest, MatchRectifiesRawImagesWithCamera) {
+  const fs::path s = dir_ / "real";
+  ASSERT_EQ(run("render --scene default --real-cameras --out " + s.string()).status, 0);
+  const std::string pair = (s / "left.png").string() + " " + (s / "right.png").string() +
+                           " --ground-truth " + (s / "rect_gt_disparity.pfm").string();
+  const fs::path out = dir_ / "m";
+  const CmdResult r = run("match " + pair + " --camera " + (s / "camera.yaml").string() +
+                          " --json --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["rectification"]["grid_max_error_px"].get<double>(), 0.05);
+  EXPECT_LE(j["rectification"]["vertical_reach"].get<int>(),
+            j["rectification"]["band_reach"].get<int>());
+  EXPECT_LT(j["ground_truth"]["bad1"].get<double>(), 0.05);
+  for (const char* f : {"rectified_left.png", "rectified_right.png", "disparity.pfm"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const CmdResult raw = run("match " + pair + " --json --out " + (dir_ / "raw").string());
+  ASSERT_EQ(raw.status, 0) << raw.out;
+  EXPECT_GT(nlohmann::json::parse(raw.out)["ground_truth"]["bad1"].get<double>(), 0.5);
+
+  const fs::path ideal = scene();  // its camera.yaml describes rectified input
+  expect_rejected("match " + pair + " --camera " + (ideal / "camera.yaml").string(),
+                  "no calibration");
+  expect_rejected("match " + pair + " --camera " + (dir_ / "none.yaml").string(), "none.yaml");
+}
+
 TEST_F(CliTest, LinkOnTheModelBoard) {
   const std::string script = write_file("s.link",
                                         "commit DISP_MIN=5 DISP_MAX=45\n"

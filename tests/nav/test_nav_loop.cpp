@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "stereowalk/nav/nav_loop.hpp"
+#include "stereowalk/scene/real_cameras.hpp"
 #include "stereowalk/nav/nav_world.hpp"
 #include "stereowalk/scene/world.hpp"
 
@@ -143,6 +144,28 @@ TEST(NavLoop, ReachesAGoalPastABoxWithoutCollision) {
 // there without swinging past its bearing. Its joint samples reach the host a frame or two after
 // a step lands; a step chosen from the pose before that turned the robot another 20 degrees past
 // the path, and back, step after step (a weave of +-23 degrees measured in random world 12).
+// The same walk filmed by the simulator's real cameras (distorted raw images, the right one
+// turned and offset), rectified on the FPGA through the grid of their true calibration,
+// uploaded over the serial link at boot: the host, on the rectified geometry, still reaches
+// the goal without touching the box.
+TEST(NavLoop, RawCamerasRectifiedOnTheFpgaReachTheGoal) {
+  nav::NavSettings s = fast_settings();
+  s.max_steps = 80;
+  scene::CameraRig rig;
+  rig.real = scene::RealCameras{};
+  s.calibrated_camera = scene::true_calibration(rig);
+  nav::NavRun r(box_in_the_way(), s);
+  const nav::NavMetrics m = run(r);
+  std::cout << "status " << m.status << ", " << m.steps << " steps, walked " << m.walked_length
+            << " m (shortest " << m.shortest_length << " m), closest " << m.min_clearance
+            << " m, estimate off by " << m.estimate_error << " m\n";
+  EXPECT_EQ(m.status, "arrived");
+  EXPECT_TRUE(m.reached);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_LT(m.walked_length, 1.8 * m.shortest_length);
+  EXPECT_EQ(m.frames_misnumbered, 0u);
+}
+
 TEST(NavLoop, TurnsTowardTheGoalWithoutOvershooting) {
   nav::NavWorld w;
   w.name = "open_floor";

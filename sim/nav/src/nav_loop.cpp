@@ -10,7 +10,9 @@
 #include <optional>
 #include <stdexcept>
 
+#include "stereowalk/board/fpga.hpp"
 #include "stereowalk/geometry/stereo_camera.hpp"
+#include "stereowalk/rectification/rectify_map.hpp"
 #include "stereowalk/hls/stereo_model.hpp"
 #include "stereowalk/kinematics/floor_plane.hpp"
 #include "stereowalk/kinematics/frame_sync.hpp"
@@ -101,6 +103,23 @@ std::optional<robot::StepCommand> step_toward(const Eigen::Vector3d& pose,
   return step;
 }
 
+// The camera the host knows: the calibration's rectified geometry (with the default head's
+// height and pitch as priors where the file has none), or the ideal head's.
+geometry::StereoCamera host_camera(const NavSettings& s) {
+  geometry::StereoCamera ideal = scene::stereo_camera(scene::CameraRig{}, 0.45, std::numbers::pi / 6);
+  if (!s.calibrated_camera) return ideal;
+  geometry::StereoCamera c = *s.calibrated_camera;
+  if (!c.camera_height) c.camera_height = ideal.camera_height;
+  if (!c.camera_pitch) c.camera_pitch = ideal.camera_pitch;
+  return c;
+}
+
+Eigen::Isometry3d raw_from_rectified_camera(const geometry::StereoCamera& camera) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  if (camera.calibration) t.linear() = camera.calibration->rect_left.transpose();
+  return t;
+}
+
 struct NavRun::State {
   NavWorld world;
   NavSettings settings;
@@ -109,6 +128,9 @@ struct NavRun::State {
   std::unique_ptr<robot::Robot> robot;
   std::unique_ptr<StereoHead> head;
   geometry::StereoCamera camera;
+  // The rectified left camera (the one the host's points are in) in the raw left camera's
+  // frame: R1 transposed, the identity for ideal cameras.
+  Eigen::Isometry3d raw_from_rectified = Eigen::Isometry3d::Identity();
   scene::SensorModel sensor;
   video::Bt656Decoder decoder;
   kinematics::FrameSync<video::VideoFrame> sync;
@@ -168,7 +190,8 @@ struct NavRun::State {
   State(NavWorld w, NavSettings s)
       : world(std::move(w)),
         settings(s),
-        camera(scene::stereo_camera(scene::CameraRig{}, 0.45, std::numbers::pi / 6)),
+        camera(host_camera(s)),
+        raw_from_rectified(raw_from_rectified_camera(camera)),
         floor(camera, settings.floor),
         speckles(camera, settings.speckles),
         edges(camera),
@@ -359,6 +382,15 @@ NavRun::NavRun(NavWorld world, NavSettings settings)
   StereoHeadSettings head;
   head.engine = s.settings.engine;
   head.seed = s.settings.seed;
+  if (s.settings.calibrated_camera) {
+    if (!s.settings.calibrated_camera->calibration)
+      throw std::invalid_argument("nav: the calibrated camera has no calibration");
+    const board::EngineShape shape = board::engine_shape();
+    head.rectify_map =
+        rectification::fit_stereo_map(*s.settings.calibrated_camera->calibration, shape.width,
+                                      shape.height)
+            .map;
+  }
   s.head = std::make_unique<StereoHead>(head);  // boots the firmware, configures over the link
   s.odometry = std::make_unique<kinematics::Odometry>(
       s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
@@ -398,10 +430,12 @@ bool NavRun::advance() {
   ++m.frames;
   const std::uint16_t frame_number = s.robot->frame_number();
   auto t = Clock::now();
+  scene::CameraRig rig = s.robot->camera_rig();
+  if (s.settings.calibrated_camera) rig.real = scene::RealCameras{};
   const scene::RenderedPair pair =
-      scene::render(s.world.world, s.robot->camera_rig(), s.sensor, s.settings.seed ^ m.frames);
+      scene::render(s.world.world, rig, s.sensor, s.settings.seed ^ m.frames);
   m.times.render += ms_since(t);
-  s.true_camera[frame_number] = s.robot->world_from_camera();
+  s.true_camera[frame_number] = s.robot->world_from_camera() * s.raw_from_rectified;
   t = Clock::now();
   // The stereo board: the sensors film the pair, the FPGA (model or RTL) matches it, and its
   // video port's bytes travel to the host, which decodes them itself.
@@ -464,7 +498,8 @@ bool NavRun::advance() {
     const auto history = s.support_history.find(p.frame_number);
     if (history == s.support_history.end()) continue;
     const Eigen::Isometry3d foot_from_camera =
-        kinematics::foot_from_camera(s.model, p.joints.angles, p.joints.support_foot);
+        kinematics::foot_from_camera(s.model, p.joints.angles, p.joints.support_foot) *
+        s.raw_from_rectified;
     const Eigen::Isometry3d odometry_from_camera = history->second.first * foot_from_camera;
     Eigen::Isometry3d world_from_camera = s.corrected(odometry_from_camera);
     geometry::disparity_to_points(p.image.disparity, s.camera, 0, s.points);
@@ -493,7 +528,8 @@ bool NavRun::advance() {
           const Eigen::Isometry3d world_from_a = s.corrected(a.odometry_from_camera);
           const Eigen::Isometry3d world_from_b = s.corrected(
               a.world_from_support *
-              kinematics::foot_from_camera(s.model, p.joints.angles, a.support));
+              kinematics::foot_from_camera(s.model, p.joints.angles, a.support) *
+              s.raw_from_rectified);
           const perception::ViewRegistration r = perception::register_views(
               a.disparity, world_from_a, disparity, world_from_b, s.camera, pivot,
               s.settings.view_registration);

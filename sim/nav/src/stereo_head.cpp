@@ -7,6 +7,7 @@
 
 #include "stereowalk/board/board.hpp"
 #include "stereowalk/board/fpga.hpp"
+#include "stereowalk/rectification/map_upload.hpp"
 #include "stereowalk/regmap/stereo_regs.hpp"
 #include "stereowalk/video/bt656.hpp"
 
@@ -108,6 +109,13 @@ StereoHead::StereoHead(StereoHeadSettings settings)
     if (v.engine_id != rm::kBlockId)
       throw std::runtime_error("the firmware reads engine ID " + std::to_string(v.engine_id) +
                                ", the stereo engine's is " + std::to_string(rm::kBlockId));
+    if (settings.rectify_map) {
+      // Into the back buffer with the swap requested (the first frame takes it), then the
+      // enable committed on its own: the first frame is rectified.
+      const board::EngineShape shape = board::engine_shape();
+      rectification::upload_map(*link_, *settings.rectify_map, shape.width, shape.height);
+      rectification::set_rectification(*link_, true);
+    }
     commit(params_);
   } catch (const std::runtime_error& e) {  // LinkTimeout, LinkNack and the above
     throw std::runtime_error(std::string("stereo head: configuring the engine over the serial "

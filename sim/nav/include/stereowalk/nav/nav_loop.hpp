@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "stereowalk/geometry/stereo_camera.hpp"
 #include "stereowalk/hls/plane.hpp"
 #include "stereowalk/mapping/grid_map.hpp"
 #include "stereowalk/mapping/occupancy_grid.hpp"
@@ -31,6 +32,12 @@ struct NavSettings {
   std::uint64_t seed = 1;
   Engine engine = Engine::kModel;         // the board's FPGA: the model or the Verilated RTL
   int max_steps = 250;                    // the walk ends after this many steps
+  // The host's calibration of raw cameras (camera.yaml from stereowalk calibrate). Set: the
+  // robot's cameras are the simulator's real ones (scene::RealCameras, distorted raw images),
+  // the stereo head rectifies on the FPGA through this calibration's grid, and the host takes
+  // its rectified geometry (the rectified left camera is the raw one turned by R1). Absent:
+  // ideal, rectified cameras.
+  std::optional<geometry::StereoCamera> calibrated_camera;
   double arrival_radius = 0.06;           // metres: the host stops this near the goal (as it
                                           // believes; the world's goal_radius judges the truth)
   double calibration_error_rad = 0.0087;  // each joint sensor off by +- this (0.5 degree)

@@ -32,6 +32,7 @@
 #include "fw/fw.h"
 #include "stereowalk/camera/camera_sensor.hpp"
 #include "stereowalk/cosim/frames.hpp"
+#include "stereowalk/hls/rectify.hpp"
 #include "stereowalk/hls/stereo_model.hpp"
 #include "stereowalk/link/link_client.hpp"
 
@@ -58,6 +59,10 @@ struct StereoHeadSettings {
   hls::EngineParams params = hls::EngineParams::defaults();  // committed before the first frame
   camera::SensorOptions left_camera;   // defaults: ideal sensors (see above)
   camera::SensorOptions right_camera;
+  // Raw cameras: this map goes into the FPGA's map RAM through the link (MAP_WRITE) at boot and
+  // RECT_CTRL.ENABLE is committed, so every frame is rectified on the FPGA. Absent: the frames
+  // are taken as rectified already.
+  std::optional<hls::StereoRectifyMap> rectify_map;
 };
 
 // One camera frame out of the head.
@@ -73,7 +78,7 @@ class StereoHead {
  public:
   // Builds the board, lets the firmware boot, checks the link (VERSION: the firmware answers
   // and reaches the FPGA) and commits `settings.params` (and the disparity output mode) in one
-  // PARAM_COMMIT. Throws std::invalid_argument for parameters the engine cannot run or the RTL
+  // PARAM_COMMIT, after uploading `settings.rectify_map` if there is one. Throws std::invalid_argument for parameters the engine cannot run or the RTL
   // in a build without it, std::runtime_error when the board cannot be built (another one
   // exists) or the link fails.
   explicit StereoHead(StereoHeadSettings settings);
