@@ -43,7 +43,7 @@ fi
 
 top=stereo_engine
 keep=(stereo_match_unit stereo_window_sums stereo_line_delay stereo_peak_search
-      stereo_pixel_finish stereo_bt656_formatter)
+      stereo_pixel_finish stereo_bt656_formatter stereo_rectifier)
 sources=("$root"/rtl/*.sv "$gen/stereo_regs.sv")
 keep_patterns=()
 for m in "${keep[@]}"; do keep_patterns+=("*$m"); done

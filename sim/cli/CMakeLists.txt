@@ -7,7 +7,7 @@ target_link_libraries(stereowalk_engine_config PUBLIC stereowalk_hls CLI11::CLI1
 
 add_executable(stereowalk main.cpp cmd_render.cpp cmd_match.cpp cmd_evaluate.cpp cmd_link.cpp
   cmd_floor.cpp cmd_evaluate_floor.cpp cmd_plan.cpp cmd_nav.cpp link_script.cpp cmd_calibrate.cpp
-  camera_option.cpp)
+  camera_option.cpp cmd_rectify_map.cpp)
 # One translation unit per four sources: each subcommand's file spends most of its compile time
 # in the same headers (CLI11, OpenCV, Eigen, nlohmann-json), 10-20 s apiece.
 set_target_properties(stereowalk PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)

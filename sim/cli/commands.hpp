@@ -25,5 +25,6 @@ void add_evaluate_floor_command(CLI::App& app);
 void add_plan_command(CLI::App& app);
 void add_nav_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
+void add_rectify_map_command(CLI::App& app);
 
 }  // namespace stereowalk::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   stereowalk::cli::add_plan_command(app);
   stereowalk::cli::add_nav_command(app);
   stereowalk::cli::add_calibrate_command(app);
+  stereowalk::cli::add_rectify_map_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

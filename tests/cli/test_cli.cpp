@@ -306,6 +306,13 @@ TEST_F(CliTest, MatchRectifiesRawImagesWithCamera) {
   ASSERT_EQ(raw.status, 0) << raw.out;
   EXPECT_GT(nlohmann::json::parse(raw.out)["ground_truth"]["bad1"].get<double>(), 0.5);
 
+  // The map file the FPGA loads: header and 23 x 19 nodes of 8 bytes.
+  const CmdResult map = run("rectify-map --camera " + (s / "camera.yaml").string() + " --out " +
+                            (dir_ / "rectify.map").string() + " --json");
+  ASSERT_EQ(map.status, 0) << map.out;
+  EXPECT_EQ(fs::file_size(dir_ / "rectify.map"), 14u + 23u * 19u * 8u);
+  EXPECT_LT(nlohmann::json::parse(map.out)["left"]["max_error_px"].get<double>(), 0.05);
+
   const fs::path ideal = scene();  // its camera.yaml describes rectified input
   expect_rejected("match " + pair + " --camera " + (ideal / "camera.yaml").string(),
                   "no calibration");

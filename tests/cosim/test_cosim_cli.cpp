@@ -57,6 +57,22 @@ TEST_F(CosimCli, TextReportAndWaveform) {
   EXPECT_GT(fs::file_size(fst), 1000u);
 }
 
+// Raw frames of the real cameras through the RTL's rectifier (the map written over the bus):
+// every pixel the model's. (Through the firmware's MAP_WRITE: tests/board, at 1 Mbaud; at
+// 115200 baud the upload is half a second of board time, a minute of Verilator.)
+TEST_F(CosimCli, RectifiesWithCamera) {
+  const fs::path raw = dir_ / "raw";
+  ASSERT_EQ(run("render --scene default --real-cameras --out " + raw.string()).status, 0);
+  const std::string camera = " --camera " + (raw / "camera.yaml").string();
+  const auto r = run("cosim " + (raw / "left.png").string() + " " + (raw / "right.png").string() +
+                     camera + " --frames 2 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["ok"].get<bool>());
+  EXPECT_EQ(j["mismatches"], 0);
+  EXPECT_LT(j["rectification"]["grid_max_error_px"].get<double>(), 0.05);
+}
+
 TEST_F(CosimCli, BadInputIsRefused) {
   const fs::path data = fs::path(STEREOWALK_TEST_DATA) / "middlebury" / "tsukuba";
   const auto size = run("cosim " + (data / "left.ppm").string() + " " + (data / "right.ppm").string());
