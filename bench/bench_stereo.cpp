@@ -1,9 +1,15 @@
 // Time per 352x288 frame at 64 disparities: the bit-accurate model (1 and all threads) beside
-// OpenCV's StereoBM (same window) on the same rendered images.
+// OpenCV's StereoBM (same window) on the same rendered images; the model's rectifier (one
+// camera's image through a grid) beside OpenCV's bilinear remap with full float maps.
 // Run: build/release/bench/bench_stereo
 #include <benchmark/benchmark.h>
 
 #include "stereowalk/eval/opencv_baselines.hpp"
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "stereowalk/hls/rectify.hpp"
 #include "stereowalk/hls/stereo_model.hpp"
 #include "stereowalk/scene/renderer.hpp"
 #include "stereowalk/scene/scenes.hpp"
@@ -50,6 +56,52 @@ void BM_ModelDirect(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ModelDirect)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// A barrel-like grid (sources up to 5 px away) and its exact float maps, for both.
+stereowalk::hls::RectifyGrid bent_grid(int w, int h) {
+  auto g = stereowalk::hls::RectifyGrid::identity(w, h);
+  for (int gy = 0; gy < g.rows; ++gy)
+    for (int gx = 0; gx < g.columns; ++gx) {
+      const double x = gx * 16.0, y = gy * 16.0;
+      const double nx = (x - w / 2.0) / (w / 2.0), ny = (y - h / 2.0) / (h / 2.0);
+      const double r2 = nx * nx + ny * ny;
+      const auto n = static_cast<std::size_t>(gy * g.columns + gx);
+      g.source_x[n] = static_cast<std::int16_t>(std::lround((x - 4 * nx * r2) * 64));
+      g.source_y[n] = static_cast<std::int16_t>(std::lround((y - 4 * ny * r2) * 64));
+    }
+  return g;
+}
+
+void BM_Rectify(benchmark::State& state) {
+  const auto& f = frame();
+  const auto grid = bent_grid(f.left.width(), f.left.height());
+  for (auto _ : state) {
+    auto out = stereowalk::hls::rectify(f.left, grid);
+    benchmark::DoNotOptimize(out);
+  }
+  state.SetItemsProcessed(state.iterations() * f.left.width() * f.left.height());
+}
+BENCHMARK(BM_Rectify)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_OpenCvRemap(benchmark::State& state) {
+  const auto& f = frame();
+  const int w = f.left.width(), h = f.left.height();
+  const auto grid = bent_grid(w, h);
+  cv::Mat map_x(h, w, CV_32FC1), map_y(h, w, CV_32FC1), out;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const auto s = stereowalk::hls::rect_source_point(grid, x, y);
+      map_x.at<float>(y, x) = static_cast<float>(s.x / 64.0);
+      map_y.at<float>(y, x) = static_cast<float>(s.y / 64.0);
+    }
+  const cv::Mat in(h, w, CV_8UC1, const_cast<std::uint8_t*>(f.left.data()));
+  for (auto _ : state) {
+    cv::remap(in, out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    benchmark::DoNotOptimize(out.data);
+  }
+  state.SetItemsProcessed(state.iterations() * w * h);
+}
+BENCHMARK(BM_OpenCvRemap)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
