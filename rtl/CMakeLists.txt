@@ -68,8 +68,7 @@ if(STEREOWALK_RTL)
 endif()
 
 # Every module of the engine (rtl/stereo_engine.sv and below), in dependency order, with the
-# generated register block: for the co-simulation (sim/cosim) and the RTL tests. stereo_rectifier
-# is listed but not instantiated yet (issue 8): Verilator drops it from the engine's model.
+# generated register block: for the co-simulation (sim/cosim) and the RTL tests.
 set(STEREOWALK_ENGINE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_reset_sync.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_mcu_bus.sv

@@ -2,7 +2,7 @@
 # Lints the RTL: `verilator --lint-only -Wall` on every rtl/*.sv and on the generated register
 # block stereo_regs.sv (each file's module as the top, its submodules found in rtl/ and the
 # generated dir), then Yosys generic synthesis of stereo_pixel_finish, stereo_regs,
-# stereo_mcu_bus, the engine and the rectifier (not in the engine yet) at reduced sizes. Exits
+# stereo_mcu_bus, the engine and the rectifier (also on its own) at reduced sizes. Exits
 # non-zero on any warning or error of either tool.
 # Usage: scripts/lint.sh [GENERATED_DIR]
 #   GENERATED_DIR holds stereo_fixed_point.vh, stereo_rsqrt_lut.memh, stereo_regs.vh and
@@ -33,7 +33,8 @@ script="read_verilog -sv -I$gen ${sources[*]}; design -save read"
 for top in "${synth_tops[@]}"; do
   script+="; design -load read"
   if [ "$top" = stereo_engine ]; then
-    script+="; chparam -set Width 24 -set Height 12 -set NumUnits 2 -set FifoDepth 16 stereo_engine"
+    script+="; chparam -set Width 24 -set Height 24 -set NumUnits 2 -set FifoDepth 16"
+    script+=" -set BandRows 8 stereo_engine"  # the rectifier needs a grid row (16 lines)
   fi
   if [ "$top" = stereo_rectifier ]; then
     script+="; chparam -set Width 40 -set Height 24 -set BandRows 8 stereo_rectifier"
