@@ -382,16 +382,16 @@ NavRun::NavRun(NavWorld world, NavSettings settings)
   StereoHeadSettings head;
   head.engine = s.settings.engine;
   head.seed = s.settings.seed;
+  s.head = std::make_unique<StereoHead>(head);
   if (s.settings.calibrated_camera) {
     if (!s.settings.calibrated_camera->calibration)
       throw std::invalid_argument("nav: the calibrated camera has no calibration");
     const board::EngineShape shape = board::engine_shape();
-    head.rectify_map =
-        rectification::fit_stereo_map(*s.settings.calibrated_camera->calibration, shape.width,
-                                      shape.height)
-            .map;
-  }
-  s.head = std::make_unique<StereoHead>(head);  // boots the firmware, configures over the link
+    s.head->upload_rectify_map(rectification::fit_stereo_map(
+                                   *s.settings.calibrated_camera->calibration, shape.width,
+                                   shape.height)
+                                   .map);
+  }  // boots the firmware, configures over the link
   s.odometry = std::make_unique<kinematics::Odometry>(
       s.model, s.robot->world_from_support_foot(), s.robot->support_foot());
   s.grid_pose = s.estimated_stance();

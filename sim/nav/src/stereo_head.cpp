@@ -109,13 +109,6 @@ StereoHead::StereoHead(StereoHeadSettings settings)
     if (v.engine_id != rm::kBlockId)
       throw std::runtime_error("the firmware reads engine ID " + std::to_string(v.engine_id) +
                                ", the stereo engine's is " + std::to_string(rm::kBlockId));
-    if (settings.rectify_map) {
-      // Into the back buffer with the swap requested (the first frame takes it), then the
-      // enable committed on its own: the first frame is rectified.
-      const board::EngineShape shape = board::engine_shape();
-      rectification::upload_map(*link_, *settings.rectify_map, shape.width, shape.height);
-      rectification::set_rectification(*link_, true);
-    }
     commit(params_);
   } catch (const std::runtime_error& e) {  // LinkTimeout, LinkNack and the above
     throw std::runtime_error(std::string("stereo head: configuring the engine over the serial "
@@ -129,6 +122,19 @@ StereoHead::~StereoHead() = default;
 void StereoHead::commit(const hls::EngineParams& params) {
   const auto set = parameter_set(params);
   link_->commit(set);
+}
+
+void StereoHead::upload_rectify_map(const hls::StereoRectifyMap& map) {
+  const board::EngineShape shape = board::engine_shape();
+  try {
+    // Into the back buffer with the swap requested (the next frame start takes it), then the
+    // enable committed on its own: that frame is rectified.
+    rectification::upload_map(*link_, map, shape.width, shape.height);
+    rectification::set_rectification(*link_, true);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("stereo head: uploading the rectification map over the "
+                                         "serial link failed: ") + e.what());
+  }
 }
 
 void StereoHead::set_params(const hls::EngineParams& params) {

@@ -59,10 +59,6 @@ struct StereoHeadSettings {
   hls::EngineParams params = hls::EngineParams::defaults();  // committed before the first frame
   camera::SensorOptions left_camera;   // defaults: ideal sensors (see above)
   camera::SensorOptions right_camera;
-  // Raw cameras: this map goes into the FPGA's map RAM through the link (MAP_WRITE) at boot and
-  // RECT_CTRL.ENABLE is committed, so every frame is rectified on the FPGA. Absent: the frames
-  // are taken as rectified already.
-  std::optional<hls::StereoRectifyMap> rectify_map;
 };
 
 // One camera frame out of the head.
@@ -78,7 +74,7 @@ class StereoHead {
  public:
   // Builds the board, lets the firmware boot, checks the link (VERSION: the firmware answers
   // and reaches the FPGA) and commits `settings.params` (and the disparity output mode) in one
-  // PARAM_COMMIT, after uploading `settings.rectify_map` if there is one. Throws std::invalid_argument for parameters the engine cannot run or the RTL
+  // PARAM_COMMIT. Throws std::invalid_argument for parameters the engine cannot run or the RTL
   // in a build without it, std::runtime_error when the board cannot be built (another one
   // exists) or the link fails.
   explicit StereoHead(StereoHeadSettings settings);
@@ -98,6 +94,11 @@ class StereoHead {
   // Commits another parameter set over the link; the next frame uses it. Throws as the
   // constructor does.
   void set_params(const hls::EngineParams& params);
+  // Raw cameras: `map` goes into the FPGA's map RAM through the link (MAP_WRITE into the back
+  // buffer, then the swap) and RECT_CTRL.ENABLE is committed, so every frame that starts from
+  // now on is rectified on the FPGA. Throws std::runtime_error when the link fails,
+  // std::invalid_argument for a map of another image size.
+  void upload_rectify_map(const hls::StereoRectifyMap& map);
   const hls::EngineParams& params() const { return params_; }
   Engine engine() const { return engine_; }
 
