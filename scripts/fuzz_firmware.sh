@@ -67,9 +67,12 @@ for src in firmware/port/host/host_port.cpp sim/board/src/fpga_registers.cpp tes
     "$repo/$src"
   objs+=("$obj")
 done
-obj=$work/obj/stereo_model.o
-compile "$obj.log" "$obj" "$cxx" -std=c++20 "${common[@]}" "$repo/hls_cpp/src/stereo_model.cpp"
-objs+=("$obj")
+# The model's sources the register block needs (EngineParams; the map RAM's grids).
+for src in hls_cpp/src/stereo_model.cpp hls_cpp/src/rectify.cpp; do
+  obj=$work/obj/$(basename "$src" .cpp).o
+  compile "$obj.log" "$obj" "$cxx" -std=c++20 "${common[@]}" "$repo/$src"
+  objs+=("$obj")
+done
 failed=0
 for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
 if [ "$failed" -ne 0 ]; then
