@@ -5,5 +5,6 @@ add_executable(test_board_link test_board_link.cpp)
 target_link_libraries(test_board_link PRIVATE stereowalk_board stereowalk_scene stereowalk_regmap
                       stereowalk_rectification
                       GTest::gtest_main stereowalk_test_warnings)
+# COST: the RTL board's map upload test takes ~30 s; started early it overlaps short tests.
 gtest_discover_tests(test_board_link TEST_PREFIX board. DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 600)
+                     PROPERTIES TIMEOUT 600 COST 20)

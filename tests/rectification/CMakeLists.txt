@@ -10,4 +10,7 @@ add_executable(test_rectified_scenes test_rectified_scenes.cpp)
 target_link_libraries(test_rectified_scenes PRIVATE stereowalk_rectification stereowalk_calibration
                       stereowalk_scene stereowalk_eval stereowalk_hls GTest::gtest_main
                       stereowalk_test_warnings)
-gtest_discover_tests(test_rectified_scenes TEST_PREFIX rectification. DISCOVERY_TIMEOUT 60)
+# Each test renders and calibrates its boards again (one process per test): two tests, and
+# COST so that ctest -j starts them early.
+gtest_discover_tests(test_rectified_scenes TEST_PREFIX rectification. DISCOVERY_TIMEOUT 60
+                     PROPERTIES COST 30)

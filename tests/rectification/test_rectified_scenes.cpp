@@ -60,7 +60,12 @@ class RealCameraChain : public ::testing::Test {
   static inline rectification::StereoMapFit fit_;
 };
 
-TEST_F(RealCameraChain, TheGridOfTheCalibrationFitsWithinTheBand) {
+// Through the engine's rectifier, the corners of each held-out board lie on the same row in
+// both images: 0.1 px RMS (the check), no corner pair 0.3 px apart; raw, they are
+// about a pixel apart. (The corner finder's own floor: on perfectly rectified renders of the
+// same views, pairs are up to 0.1 px apart; through the true calibration's grid up to 0.23.)
+TEST_F(RealCameraChain, CornersShareTheirRowThroughTheEnginesRectifier) {
+  // The calibration's grid first: within 0.05 px of OpenCV's map, inside the band.
   std::printf("grid error: left max %.4f rms %.4f px, right max %.4f rms %.4f px; vertical reach "
               "%d rows (band reaches %d)\n",
               fit_.left.max_error_px, fit_.left.rms_error_px, fit_.right.max_error_px,
@@ -68,13 +73,6 @@ TEST_F(RealCameraChain, TheGridOfTheCalibrationFitsWithinTheBand) {
               hls::rect_band_reach(hls::kRectDefaultBandRows));
   EXPECT_LT(fit_.max_error_px(), 0.05);
   EXPECT_LE(fit_.vertical_reach(), hls::rect_band_reach(hls::kRectDefaultBandRows));
-}
-
-// Through the engine's rectifier, the corners of each held-out board lie on the same row in
-// both images: 0.1 px RMS (the check), no corner pair 0.3 px apart; raw, they are
-// about a pixel apart. (The corner finder's own floor: on perfectly rectified renders of the
-// same views, pairs are up to 0.1 px apart; through the true calibration's grid up to 0.23.)
-TEST_F(RealCameraChain, CornersShareTheirRowThroughTheEnginesRectifier) {
   double worst = 0, sum_sq = 0, raw_worst = 0;
   long n = 0;
   for (const calibration::ImagePair& pair : held_out_) {
