@@ -16,7 +16,7 @@ option(STEREOWALK_BUILD_BENCH "Build the Google Benchmark targets" ON)
 # The asan preset turns it off (generated code, slow to build twice; the release run covers it).
 option(STEREOWALK_RTL "Build the Verilated RTL, its tests and the co-simulation" ON)
 # The matching window is fixed at synthesis in the RTL; the model follows the same setting.
-set(STEREOWALK_WINDOW 7 CACHE STRING "Matching window side (odd, 5..11), fixed at synthesis")
+set(STEREOWALK_WINDOW 9 CACHE STRING "Cost aggregation window side (odd, 5..11), fixed at synthesis")
 set_property(CACHE STEREOWALK_WINDOW PROPERTY STRINGS 5 7 9 11)
 # The engine's other synthesis parameters (the defaults are the paper's: 352x288, 64 units): the
 # RTL's, and the model engine's on the simulated board, which must look the same.

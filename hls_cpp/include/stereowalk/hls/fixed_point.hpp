@@ -11,109 +11,57 @@
 namespace stereowalk::hls {
 
 // ---- Formats ---------------------------------------------------------------------------------
-inline constexpr int kMaxDisparities = 64;     // disparities 0..63, one matching unit each
+inline constexpr int kMaxDisparities = 64;     // levels searched, one matching unit each
 inline constexpr int kSubpixelBits = 4;        // disparity output in 1/16 px
-inline constexpr int kScoreFracBits = 14;      // NCC scores in Q1.14: -1.0 .. +1.0
-inline constexpr std::int32_t kScoreOne = 1 << kScoreFracBits;
-inline constexpr int kThresholdShift = kScoreFracBits - 8;  // 8-bit registers are in 1/256
-inline constexpr std::int32_t kNoPeak = INT32_MIN;  // "minus infinity": no candidate / no peak
+inline constexpr int kCensusRadius = 3;        // census window 7 x 7
+inline constexpr int kCensusBits = (2 * kCensusRadius + 1) * (2 * kCensusRadius + 1) - 1;  // 48
+inline constexpr int kHammingBits = 6;         // 0 .. 48
+inline constexpr int kCostBits = 13;           // aggregated cost: <= 121 * 48 = 5808
+inline constexpr std::uint32_t kCostNone = (1u << kCostBits) - 1;  // "no candidate"
+inline constexpr int kUniquenessShift = 8;     // UNIQUENESS is in 1/256
+inline constexpr int kReliabilityShift = 2;    // reliability = margin >> this, saturated
+
+using CensusCode = std::uint64_t;  // kCensusBits used
 
 // Output flags (one byte per pixel).
 enum Flag : std::uint8_t {
   kFlagValid = 1u << 0,       // disparity usable: none of the flags below and reliability ok
-  kFlagLowTexture = 1u << 1,  // window contrast below TEXTURE_MIN (or flat)
-  kFlagAmbiguous = 1u << 2,   // a second correlation peak within AMBIGUITY_MIN of the best
+  kFlagLrMismatch = 1u << 1,  // the right view's best disparity at the match disagrees
+  kFlagAmbiguous = 1u << 2,   // a candidate 2+ levels away costs nearly as little (uniqueness)
   kFlagBorder = 1u << 3,      // window outside the image, or fewer than 3 candidates
-  kFlagRangeEdge = 1u << 4,   // best score at the end of the searched range: no true peak
-  kFlagLowScore = 1u << 5,    // best correlation below SCORE_MIN
-  kFlagTruncated = 1u << 6,   // near the left edge: the search stopped short of DISP_MAX, so
-                              // the true match (or a second peak) may lie outside it
+  kFlagRangeEdge = 1u << 4,   // best cost at an end of the searched range: no true minimum
+  kFlagTruncated = 1u << 6,   // near the left edge: the search stopped short of the range's
+                              // end, so the true match (or a second minimum) may lie outside it
 };
 
-// ---- Reciprocal square root ------------------------------------------------------------------
-// 1/sqrt(v) for a window variance v (0 < v < 2^30) is a table look-up on v normalized by an even
-// shift into [2^10, 2^12), times a power of two: 1/sqrt(v) ~= kRsqrtLut[vn] * 2^-(21 + j).
-inline constexpr int kRsqrtIndexBits = 12;
-inline constexpr std::uint32_t kRsqrtIndexMin = 1u << (kRsqrtIndexBits - 2);  // 1024
-inline constexpr std::uint32_t kRsqrtIndexEnd = 1u << kRsqrtIndexBits;        // 4096
-inline constexpr int kRsqrtLutFracBits = 21;
-inline constexpr std::uint32_t kRsqrtLutMax = 65535;  // the one entry (vn = 1024) that would be 2^16
-
-// floor(2^21 / sqrt(vn)): the largest q with q^2 * vn <= 2^42, saturated to 16 bits.
-constexpr std::uint32_t rsqrt_lut_entry(std::uint32_t vn) {
-  std::uint64_t lo = 0;
-  std::uint64_t hi = 1u << 17;
-  while (hi - lo > 1) {
-    const std::uint64_t mid = (lo + hi) / 2;
-    if (mid * mid * vn <= (std::uint64_t{1} << (2 * kRsqrtLutFracBits))) lo = mid; else hi = mid;
-  }
-  return static_cast<std::uint32_t>(std::min<std::uint64_t>(lo, kRsqrtLutMax));
+// ---- Census transform (stage 1) -------------------------------------------------------------
+// Bit k compares the k-th neighbour of the 7x7 window (raster order, centre skipped) with the
+// centre: 1 when the neighbour is brighter. `at(dx, dy)` reads the pixel at that offset.
+template <typename PixelAt>
+constexpr CensusCode census_code(PixelAt at) {
+  const auto centre = at(0, 0);
+  CensusCode code = 0;
+  int k = 0;
+  for (int dy = -kCensusRadius; dy <= kCensusRadius; ++dy)
+    for (int dx = -kCensusRadius; dx <= kCensusRadius; ++dx) {
+      if (dx == 0 && dy == 0) continue;
+      if (at(dx, dy) > centre) code |= CensusCode{1} << k;
+      ++k;
+    }
+  return code;
 }
 
-struct RsqrtLut {
-  std::array<std::uint16_t, kRsqrtIndexEnd - kRsqrtIndexMin> entry{};
-  constexpr RsqrtLut() {
-    for (std::uint32_t vn = kRsqrtIndexMin; vn < kRsqrtIndexEnd; ++vn)
-      entry[vn - kRsqrtIndexMin] = static_cast<std::uint16_t>(rsqrt_lut_entry(vn));
-  }
-  constexpr std::uint16_t operator[](std::uint32_t vn) const { return entry[vn - kRsqrtIndexMin]; }
-};
-inline constexpr RsqrtLut kRsqrtLut{};
-
-// A variance in the table's floating format: 1/sqrt(v) ~= mantissa * 2^-(21 + exponent).
-struct Rsqrt {
-  std::uint16_t mantissa = 0;  // 0 for v == 0 (flat window: the score is defined as 0)
-  std::int8_t exponent = 0;    // -5 .. 9
-};
-
-constexpr Rsqrt rsqrt(std::uint32_t variance) {
-  if (variance == 0) return {};
-  // j = floor((bit_length - 11) / 2); vn = v * 4^-j lies in [1024, 4096), truncated if j > 0.
-  const int bits = std::bit_width(variance);
-  const int j = (bits >= 11) ? (bits - 11) / 2 : -((12 - bits) / 2);
-  const std::uint32_t vn = j >= 0 ? variance >> (2 * j) : variance << (-2 * j);
-  return {kRsqrtLut[vn], static_cast<std::int8_t>(j)};
+// ---- Matching cost (stage 2) ------------------------------------------------------------------
+constexpr std::uint32_t hamming(CensusCode a, CensusCode b) {
+  return static_cast<std::uint32_t>(std::popcount(a ^ b));
 }
 
-// ---- Window statistics -----------------------------------------------------------------------
-// With n = window pixels, sum = sum of pixels, sum_sq = sum of squares:
-// variance = n * sum_sq - sum^2 = n^2 * (population variance); 0 <= variance < 2^30 for n <= 121.
-constexpr std::uint32_t window_variance(std::uint32_t n, std::uint32_t sum, std::uint32_t sum_sq) {
-  return n * sum_sq - sum * sum;
-}
-// covariance = n * sum(L*R) - sum(L) * sum(R); |covariance| < 2^30.
-constexpr std::int32_t window_covariance(std::uint32_t n, std::uint32_t sum_lr, std::uint32_t sum_l,
-                                         std::uint32_t sum_r) {
-  return static_cast<std::int32_t>(n * sum_lr) - static_cast<std::int32_t>(sum_l * sum_r);
-}
-
-// ---- Matching score (per disparity unit) -------------------------------------------------------
-// The right window's normalization, computed once per right column and shared by all units:
-// m = mantissa << (9 - exponent) < 2^30, so that every unit applies the same shift.
-constexpr std::int32_t right_scale(Rsqrt r) {
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(r.mantissa) << (9 - r.exponent));
-}
-// score = floor(cov * m / 2^15) = cov / sqrt(var_R) * 2^15 (rounded down): NCC * sqrt(var_L) * 2^15.
-// Ordering equals that of the NCC (var_L is the same for every disparity of a pixel); |score| < 2^30.
-inline constexpr int kScoreShift = 15;
-constexpr std::int32_t unit_score(std::int32_t covariance, std::int32_t right_scale_m) {
-  return static_cast<std::int32_t>((std::int64_t{covariance} * right_scale_m) >> kScoreShift);
-}
-
-// NCC in Q1.14 from a unit score and the left window's normalization:
-// floor(score * mantissa_L / 2^(exponent_L + 22)), saturated to [-1, +1].
-constexpr std::int32_t normalized_score(std::int32_t score, Rsqrt left) {
-  const std::int64_t p = (std::int64_t{score} * left.mantissa) >> (left.exponent + 22);
-  return static_cast<std::int32_t>(std::clamp<std::int64_t>(p, -kScoreOne, kScoreOne));
-}
-
-// ---- Sub-pixel peak ----------------------------------------------------------------------------
-// Equiangular ("V") fit through (-1, c_minus), (0, c_peak), (+1, c_plus): two lines of opposite
-// slope, the steeper one through the peak and its lower neighbour. offset = num / (2 den) with
-// num = c_plus - c_minus, den = c_peak - min(c_minus, c_plus) >= |num|. (The correlation peak is
-// closer to a V than to a parabola: a parabola pulls the estimate toward whole pixels by up to
-// 0.08 px on the rendered scenes, the V fit by under 0.015 px.) In 1/16 px, rounded half away
-// from zero: sign(num) * floor((16 |num| + den) / (2 den)), in -8 .. +8; 0 when den == 0.
+// ---- Sub-pixel minimum (stage 4) -------------------------------------------------------------
+// Equiangular ("V") fit through (-1, c_minus), (0, c_peak), (+1, c_plus) of a maximum: two lines
+// of opposite slope, the steeper one through the peak and its lower neighbour. offset =
+// num / (2 den) with num = c_plus - c_minus, den = c_peak - min(c_minus, c_plus) >= |num|. In
+// 1/16 px, rounded half away from zero: sign(num) * floor((16 |num| + den) / (2 den)), in -8..+8;
+// 0 when den == 0. A cost minimum is the maximum of the negated costs.
 constexpr std::int32_t subpixel_offset16(std::int32_t c_minus, std::int32_t c_peak,
                                          std::int32_t c_plus) {
   const std::int32_t num = c_plus - c_minus;
@@ -122,21 +70,21 @@ constexpr std::int32_t subpixel_offset16(std::int32_t c_minus, std::int32_t c_pe
   const std::int32_t mag = (16 * (num < 0 ? -num : num) + den) / (2 * den);
   return num < 0 ? -mag : mag;
 }
-
-// ---- Reliability -------------------------------------------------------------------------------
-// Texture: sharpness of the peak (curvature den, Q1.14) times its height, saturated to 8 bits:
-//   min(255, (den * max(c_peak, 0)) >> 19)       (1.0 here means curvature * peak = 0.5)
-// Ambiguity: margin between the best and the second-best peak (Q1.14), min(255, margin >> 5)
-//   (a second peak within 0.1 of the best caps the reliability at 51).
-// Reliability = min(texture, ambiguity).
-inline constexpr int kTextureReliabilityShift = 19;
-inline constexpr int kAmbiguityReliabilityShift = 5;
-constexpr std::uint8_t texture_reliability(std::int32_t curvature, std::int32_t c_peak) {
-  const std::int64_t p = (std::int64_t{curvature} * std::max(c_peak, 0)) >> kTextureReliabilityShift;
-  return static_cast<std::uint8_t>(std::min<std::int64_t>(p, 255));
+constexpr std::int32_t cost_subpixel_offset16(std::uint32_t c_minus, std::uint32_t c_best,
+                                              std::uint32_t c_plus) {
+  return subpixel_offset16(-static_cast<std::int32_t>(c_minus), -static_cast<std::int32_t>(c_best),
+                           -static_cast<std::int32_t>(c_plus));
 }
-constexpr std::uint8_t ambiguity_reliability(std::int32_t margin) {
-  return static_cast<std::uint8_t>(std::min(margin >> kAmbiguityReliabilityShift, 255));
+
+// ---- Uniqueness and reliability (stage 6) ---------------------------------------------------
+// AMBIGUOUS when 256 * (c2 - cb) <= UNIQUENESS * c2 (c2: the lowest cost 2+ levels from the
+// best, kCostNone when there is none; both products < 2^21).
+constexpr bool is_ambiguous(std::uint32_t c_best, std::uint32_t c_second, std::uint8_t uniqueness) {
+  return ((c_second - c_best) << kUniquenessShift) <= std::uint32_t{uniqueness} * c_second;
+}
+// The margin to the second candidate, in 4 cost units, saturated to 8 bits.
+constexpr std::uint8_t margin_reliability(std::uint32_t c_best, std::uint32_t c_second) {
+  return static_cast<std::uint8_t>(std::min<std::uint32_t>((c_second - c_best) >> kReliabilityShift, 255));
 }
 
 // ---- Rectification (stage 0, in front of the matcher) -------------------------------------------
