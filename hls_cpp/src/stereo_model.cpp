@@ -2,26 +2,30 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
-#include "stereowalk/regmap/stereo_regs.hpp"
 
 namespace stereowalk::hls {
 
 EngineParams EngineParams::defaults() {
-  namespace rm = regmap;
-  return EngineParams{
-      static_cast<std::uint8_t>(rm::kDispOffset.reset),
-      static_cast<std::uint8_t>(rm::kDispMin.reset),
-      static_cast<std::uint8_t>(rm::kDispMax.reset),
-      static_cast<std::uint8_t>(rm::kUniqueness.reset),
-      static_cast<std::uint8_t>(rm::kLrMaxDiff.reset),
-      static_cast<std::uint8_t>(rm::kReliabilityMin.reset),
-  };
+  EngineParams p{};
+  for (const auto& f : kEngineParamFields) p.*f.member = static_cast<std::uint8_t>(f.info->reset);
+  return p;
+}
+
+std::string describe(const EngineParams& params) {
+  std::string out;
+  for (const auto& f : kEngineParamFields) {
+    std::string key(f.info->name);
+    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    out += (out.empty() ? "" : ", ") + key + " " + std::to_string(params.*f.member);
+  }
+  return out;
 }
 
 std::optional<std::string> EngineParams::check(int image_width, int image_height,
@@ -33,13 +37,8 @@ std::optional<std::string> EngineParams::check(int image_width, int image_height
              std::to_string(f.min) + ".." + std::to_string(f.max);
     return std::nullopt;
   };
-  for (const auto& [field, value] :
-       {std::pair{&rm::kDispOffset, disp_offset}, std::pair{&rm::kDispMin, disp_min},
-        std::pair{&rm::kDispMax, disp_max}, std::pair{&rm::kUniqueness, uniqueness},
-        std::pair{&rm::kLrMaxDiff, lr_max_diff},
-        std::pair{&rm::kReliabilityMin, reliability_min}}) {
-    if (auto problem = out_of_range(*field, value)) return problem;
-  }
+  for (const auto& f : kEngineParamFields)
+    if (auto problem = out_of_range(*f.info, this->*f.member)) return problem;
   if (disp_max < disp_min + rm::kDispRangeMinGap)
     return "disparity range " + std::to_string(disp_min) + ".." + std::to_string(disp_max) +
            " is too small: DISP_MAX must be at least DISP_MIN + " +
@@ -85,7 +84,8 @@ namespace {
   if (std::abs(b - right_best_d) > params.lr_max_diff) out.flags |= kFlagLrMismatch;
   if (is_ambiguous(s.best, s.second, params.uniqueness)) out.flags |= kFlagAmbiguous;
   out.reliability = margin_reliability(s.best, s.second);
-  if (out.flags == 0 && out.reliability >= params.reliability_min) out.flags = kFlagValid;
+  if ((out.flags & ~kFlagTruncated) == 0 && out.reliability >= params.reliability_min)
+    out.flags |= kFlagValid;
   return out;
 }
 

@@ -146,10 +146,9 @@ void run_match(const MatchOptions& o) {
   const double valid_fraction = double(valid) / double(disparity.size());
   // How many pixels carry each flag: why pixels were rejected.
   const std::pair<const char*, std::uint8_t> flag_names[] = {
-      {"valid", hls::kFlagValid},           {"low_texture", hls::kFlagLowTexture},
+      {"valid", hls::kFlagValid},           {"lr_mismatch", hls::kFlagLrMismatch},
       {"ambiguous", hls::kFlagAmbiguous},   {"border", hls::kFlagBorder},
-      {"range_edge", hls::kFlagRangeEdge},  {"low_score", hls::kFlagLowScore},
-      {"truncated", hls::kFlagTruncated}};
+      {"range_edge", hls::kFlagRangeEdge},  {"truncated", hls::kFlagTruncated}};
   nlohmann::json flag_counts = nlohmann::json::object();
   for (const auto& [name, bit] : flag_names) {
     long n = 0;

@@ -1,5 +1,6 @@
 #include "engine_config.hpp"
 
+#include <cctype>
 #include <fstream>
 #include <string>
 
@@ -9,6 +10,16 @@
 #include "stereowalk/regmap/stereo_regs.hpp"
 
 namespace stereowalk::cli {
+
+namespace {
+
+std::string lower(std::string_view name) {
+  std::string out(name);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+}  // namespace
 
 EngineConfig load_engine_config(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -22,10 +33,10 @@ EngineConfig load_engine_config(const std::filesystem::path& path) {
   if (!doc.is_object()) throw InputError(path.string() + ": expected a JSON object of parameters");
   EngineConfig config;
   auto& p = config.params;
-  const std::pair<const char*, std::uint8_t*> shadowed[] = {
-      {"disp_min", &p.disp_min},         {"disp_max", &p.disp_max},
-      {"texture_min", &p.texture_min},   {"score_min", &p.score_min},
-      {"ambiguity_min", &p.ambiguity_min}, {"reliability_min", &p.reliability_min}};
+  std::string known;
+  for (const auto& f : hls::kEngineParamFields)
+    known += lower(f.info->name) + ", ";
+  known += "window";
   for (const auto& [key, value] : doc.items()) {
     const std::string where = path.string() + ": \"" + key + "\"";
     if (!value.is_number_integer())
@@ -38,12 +49,14 @@ EngineConfig load_engine_config(const std::filesystem::path& path) {
       continue;
     }
     std::uint8_t* target = nullptr;
-    for (const auto& [name, field] : shadowed)
-      if (key == name) target = field;
-    const regmap::FieldInfo* info = regmap::find_field(key);
-    if (target == nullptr || info == nullptr)
-      throw InputError(where + " is not a stereo parameter (known: disp_min, disp_max, "
-                               "texture_min, score_min, ambiguity_min, reliability_min, window)");
+    const regmap::FieldInfo* info = nullptr;
+    for (const auto& f : hls::kEngineParamFields)
+      if (key == lower(f.info->name)) {
+        target = &(p.*f.member);
+        info = f.info;
+      }
+    if (target == nullptr)
+      throw InputError(where + " is not a stereo parameter (known: " + known + ")");
     if (v < info->min || v > info->max)
       throw InputError(where + " = " + std::to_string(v) + " is outside its range " +
                        std::to_string(info->min) + ".." + std::to_string(info->max));

@@ -12,9 +12,9 @@ struct EngineConfig {
   int window = hls::kDefaultWindow;
 };
 
-// {"disp_min": 0, "disp_max": 63, "texture_min": 3, "score_min": 128, "ambiguity_min": 16,
-//  "reliability_min": 16, "window": 7}: any subset; keys are the register names of
-// regmap/stereo_regs.toml in lower case. Throws InputError naming the file, key and problem.
+// {"disp_offset": 0, "disp_min": 0, "disp_max": 63, "uniqueness": 26, "lr_max_diff": 1,
+//  "reliability_min": 8, "window": 9}: any subset; keys are the register names of
+// regmap/stereo_regs.toml in lower case (hls::kEngineParamFields). Throws InputError naming the file, key and problem.
 EngineConfig load_engine_config(const std::filesystem::path& path);
 
 }  // namespace stereowalk::cli

@@ -50,9 +50,9 @@ std::array<std::uint8_t, kAncUserWords> user_words(const FrameHeader& h) {
           static_cast<std::uint8_t>(h.window),
           p.disp_min,
           p.disp_max,
-          lo7(p.texture_min), hi(p.texture_min),
-          lo7(p.score_min), hi(p.score_min),
-          lo7(p.ambiguity_min), hi(p.ambiguity_min),
+          lo7(p.disp_offset), hi(p.disp_offset),
+          lo7(p.uniqueness), hi(p.uniqueness),
+          lo7(p.lr_max_diff), hi(p.lr_max_diff),
           lo7(p.reliability_min), hi(p.reliability_min)};
   // clang-format on
 }
@@ -122,6 +122,9 @@ std::optional<std::string> check_header(const FrameHeader& h) {
   if (h.params.disp_min > kMaxDispRegister || h.params.disp_max > kMaxDispRegister)
     return "disparity range " + std::to_string(h.params.disp_min) + ".." +
            std::to_string(h.params.disp_max) + " does not fit 6 bits";
+  if (h.params.disp_offset > kMaxDispRegister || h.params.lr_max_diff > kMaxDispRegister)
+    return "DISP_OFFSET " + std::to_string(h.params.disp_offset) + " or LR_MAX_DIFF " +
+           std::to_string(h.params.lr_max_diff) + " does not fit 6 bits";
   return std::nullopt;
 }
 
@@ -337,13 +340,17 @@ std::optional<std::string> Bt656Decoder::take_header() {
            " does not fit 6 bits";
   h.params.disp_min = v[11];
   h.params.disp_max = v[12];
-  std::uint8_t* const thresholds[] = {&h.params.texture_min, &h.params.score_min,
-                                      &h.params.ambiguity_min, &h.params.reliability_min};
-  const char* const names[] = {"TEXTURE_MIN", "SCORE_MIN", "AMBIGUITY_MIN", "RELIABILITY_MIN"};
+  std::uint8_t* const fields[] = {&h.params.disp_offset, &h.params.uniqueness,
+                                  &h.params.lr_max_diff, &h.params.reliability_min};
+  const char* const names[] = {"DISP_OFFSET", "UNIQUENESS", "LR_MAX_DIFF", "RELIABILITY_MIN"};
+  const unsigned limits[] = {kMaxDispRegister, 255, kMaxDispRegister, 255};
   for (int k = 0; k < 4; ++k) {
     const int i = 13 + 2 * k;
-    if (v[i + 1] > 1) return std::string("header: ") + names[k] + " does not fit 8 bits";
-    *thresholds[k] = static_cast<std::uint8_t>(v[i] | v[i + 1] << 7);
+    const unsigned value = v[i] | unsigned{v[i + 1]} << 7;
+    if (v[i + 1] > 1 || value > limits[k])
+      return std::string("header: ") + names[k] + " = " + std::to_string(value) +
+             " is outside 0.." + std::to_string(limits[k]);
+    *fields[k] = static_cast<std::uint8_t>(value);
   }
   frame_.header = h;
   if (h.mode == kModeLuma) {
@@ -351,7 +358,8 @@ std::optional<std::string> Bt656Decoder::take_header() {
   } else {
     frame_.disparity = hls::DisparityFrame{Plane<std::uint16_t>(h.width, h.height),
                                            Plane<std::uint8_t>(h.width, h.height),
-                                           Plane<std::uint8_t>(h.width, h.height)};
+                                           Plane<std::uint8_t>(h.width, h.height),
+                                           h.params.disp_offset};
   }
   return std::nullopt;
 }

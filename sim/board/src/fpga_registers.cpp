@@ -104,21 +104,19 @@ bool FpgaRegisters::frame_start() {
   if (get(rm::kCtrlParamHold) != 0) return true;
   pending_ = false;
   bool ok = true;
-  for (const rm::FieldInfo* f : {&rm::kDispMin, &rm::kDispMax, &rm::kTextureMin, &rm::kScoreMin,
-                                 &rm::kAmbiguityMin, &rm::kReliabilityMin, &rm::kOutputMode,
-                                 &rm::kRectCtrlEnable}) {
-    const unsigned v = get(*f);
-    ok = ok && v >= f->min && v <= f->max;
-  }
+  auto legal = [&](const rm::FieldInfo& f) {
+    const unsigned v = get(f);
+    return v >= f.min && v <= f.max;
+  };
+  for (const auto& f : hls::kEngineParamFields) ok = ok && legal(*f.info);
+  ok = ok && legal(rm::kOutputMode) && legal(rm::kRectCtrlEnable);
   ok = ok && get(rm::kDispMax) >= get(rm::kDispMin) + rm::kDispRangeMinGap;
   if (!ok) {
     rejected_ = true;
     return true;
   }
-  auto u8 = [&](const rm::FieldInfo& f) { return static_cast<std::uint8_t>(get(f)); };
-  active_ = hls::EngineParams{u8(rm::kDispMin),      u8(rm::kDispMax),
-                              u8(rm::kTextureMin),   u8(rm::kScoreMin),
-                              u8(rm::kAmbiguityMin), u8(rm::kReliabilityMin)};
+  for (const auto& f : hls::kEngineParamFields)
+    active_.*f.member = static_cast<std::uint8_t>(get(*f.info));
   active_mode_ = static_cast<int>(get(rm::kOutputMode));
   rect_enabled_ = get(rm::kRectCtrlEnable) != 0;
   return true;

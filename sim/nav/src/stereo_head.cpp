@@ -39,17 +39,10 @@ std::vector<std::pair<std::uint8_t, std::uint8_t>> parameter_set(const hls::Engi
   auto w = [](const rm::FieldInfo& f, unsigned v) {
     return std::pair{f.address, static_cast<std::uint8_t>(v << f.lsb)};
   };
-  return {w(rm::kDispMin, p.disp_min),           w(rm::kDispMax, p.disp_max),
-          w(rm::kTextureMin, p.texture_min),     w(rm::kScoreMin, p.score_min),
-          w(rm::kAmbiguityMin, p.ambiguity_min), w(rm::kReliabilityMin, p.reliability_min),
-          w(rm::kOutputMode, video::kModeDisparity)};
-}
-
-std::string describe(const hls::EngineParams& p) {
-  return "disp " + std::to_string(p.disp_min) + ".." + std::to_string(p.disp_max) +
-         ", texture_min " + std::to_string(p.texture_min) + ", score_min " +
-         std::to_string(p.score_min) + ", ambiguity_min " + std::to_string(p.ambiguity_min) +
-         ", reliability_min " + std::to_string(p.reliability_min);
+  std::vector<std::pair<std::uint8_t, std::uint8_t>> writes;
+  for (const auto& f : hls::kEngineParamFields) writes.push_back(w(*f.info, p.*f.member));
+  writes.push_back(w(rm::kOutputMode, video::kModeDisparity));
+  return writes;
 }
 
 std::string describe(const hls::PixelOut& p) {
@@ -184,8 +177,8 @@ HeadFrame StereoHead::process(const cosim::FramePair& scene) {
   const video::FrameHeader& h = f.frame.header;
   if (h.mode != video::kModeDisparity || h.params != params_)
     throw std::runtime_error(which + "the engine ran output mode " + std::to_string(h.mode) +
-                             " with " + describe(h.params) + ", not disparity with the "
-                             "committed " + describe(params_));
+                             " with " + hls::describe(h.params) + ", not disparity with the "
+                             "committed " + hls::describe(params_));
   if (f.frame_number != next_frame_number_)
     throw std::runtime_error(which + "the header carries frame number " +
                              std::to_string(f.frame_number) +

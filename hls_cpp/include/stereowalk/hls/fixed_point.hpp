@@ -25,13 +25,14 @@ using CensusCode = std::uint64_t;  // kCensusBits used
 
 // Output flags (one byte per pixel).
 enum Flag : std::uint8_t {
-  kFlagValid = 1u << 0,       // disparity usable: none of the flags below and reliability ok
+  kFlagValid = 1u << 0,       // disparity usable: none of the flags below but TRUNCATED, and
+                              // reliability >= RELIABILITY_MIN
   kFlagLrMismatch = 1u << 1,  // the right view's best disparity at the match disagrees
   kFlagAmbiguous = 1u << 2,   // a candidate 2+ levels away costs nearly as little (uniqueness)
   kFlagBorder = 1u << 3,      // window outside the image, or fewer than 3 candidates
   kFlagRangeEdge = 1u << 4,   // best cost at an end of the searched range: no true minimum
   kFlagTruncated = 1u << 6,   // near the left edge: the search stopped short of the range's
-                              // end, so the true match (or a second minimum) may lie outside it
+                              // end (informational: the checks above still guard the pixel)
 };
 
 // ---- Census transform (stage 1) -------------------------------------------------------------

@@ -3,12 +3,14 @@
 // reliability and flags, exactly as the RTL computes them (hls_cpp/README.md is the specification).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 
 #include "stereowalk/hls/fixed_point.hpp"
 #include "stereowalk/hls/plane.hpp"
+#include "stereowalk/regmap/stereo_regs.hpp"
 
 namespace stereowalk::hls {
 
@@ -37,6 +39,23 @@ struct EngineParams {
   std::optional<std::string> check(int image_width, int image_height, int window) const;
   bool operator==(const EngineParams&) const = default;
 };
+
+// The set's one list: each member with its register field, in register order. Everything that
+// writes, parses, checks or prints a parameter set walks this table.
+struct EngineParamField {
+  const regmap::FieldInfo* info;
+  std::uint8_t EngineParams::*member;
+};
+inline constexpr std::array<EngineParamField, 6> kEngineParamFields{{
+    {&regmap::kDispOffset, &EngineParams::disp_offset},
+    {&regmap::kDispMin, &EngineParams::disp_min},
+    {&regmap::kDispMax, &EngineParams::disp_max},
+    {&regmap::kUniqueness, &EngineParams::uniqueness},
+    {&regmap::kLrMaxDiff, &EngineParams::lr_max_diff},
+    {&regmap::kReliabilityMin, &EngineParams::reliability_min},
+}};
+// "disp_offset 0, disp_min 0, ...": the set in the config file's key names.
+std::string describe(const EngineParams& params);
 
 struct DisparityFrame {
   Plane<std::uint16_t> disparity16;  // 1/16 px relative to disp_offset (0 .. 1016); 0 where not computed

@@ -19,7 +19,7 @@
 namespace stereowalk::video {
 
 // ---- Format constants (docs/video-format.md) ----------------------------------------------------
-inline constexpr std::uint8_t kFormatVersion = 1;
+inline constexpr std::uint8_t kFormatVersion = 2;
 inline constexpr std::uint8_t kModeDisparity = 0;    // disparity, reliability, flags
 inline constexpr std::uint8_t kModeLuma = 1;         // the left camera's luma
 inline constexpr std::uint8_t kModeTestPattern = 2;  // generated from the header
@@ -31,7 +31,7 @@ inline constexpr std::uint8_t kPayloadMax = 0x8f;
 inline constexpr int kMaxDimension = (1 << 14) - 1;  // width and height are two 7-bit groups
 inline constexpr int kMaxFlagValue = 127;            // flags travel as 7 bits
 inline constexpr int kMaxDisparity16 = 1023;         // disparity16 travels as 10 bits
-inline constexpr int kMaxDispRegister = 63;          // DISP_MIN / DISP_MAX are 6 bits
+inline constexpr int kMaxDispRegister = 63;  // DISP_OFFSET, DISP_MIN, DISP_MAX, LR_MAX_DIFF: 6 bits
 
 // Timing reference code XY = {1, F, V, H, P3, P2, P1, P0} with F = 0.
 constexpr std::uint8_t timing_code(bool v, bool h) {
