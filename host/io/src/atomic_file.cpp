@@ -18,12 +18,16 @@ OutputSet::~OutputSet() {
 
 void OutputSet::add(const std::string& name,
                     const std::function<void(const fs::path&)>& write) {
-  std::error_code ec;
-  fs::create_directories(dir_, ec);
-  if (ec) throw IoError(dir_, "cannot create directory: " + ec.message());
   const fs::path final_path = dir_ / name;
+  // A name may hold folders ("scene/disparity.pfm"): they are created here, and the temporary
+  // lies beside its target, so that targets of the same name in different folders do not meet.
+  const fs::path folder = final_path.parent_path();
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw IoError(folder, "cannot create directory: " + ec.message());
   // Keep the extension last: OpenCV picks the encoder from it.
-  const fs::path tmp = dir_ / (".tmp-" + final_path.stem().string() + final_path.extension().string());
+  const fs::path tmp =
+      folder / (".tmp-" + final_path.stem().string() + final_path.extension().string());
   pending_.push_back({tmp, final_path});
   write(tmp);
 }

@@ -15,7 +15,8 @@ class OutputSet {
   OutputSet& operator=(const OutputSet&) = delete;
   ~OutputSet();  // removes the temporaries of a set that was not committed
 
-  // Calls write(tmp_path); the file becomes dir/name at commit().
+  // Calls write(tmp_path); the file becomes dir/name at commit(). name may contain folders
+  // ("scene/disparity.pfm"); they are created at once (and stay, empty, if nothing is committed).
   void add(const std::string& name, const std::function<void(const std::filesystem::path&)>& write);
   // Creates the directory if needed and renames every temporary into place.
   void commit();
