@@ -14,6 +14,7 @@ set(STEREOWALK_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 add_subdirectory(regmap)
 add_subdirectory(hls)
+add_subdirectory(eval)
 add_subdirectory(scene)
 add_subdirectory(camera)
 add_subdirectory(cli)

@@ -133,9 +133,9 @@ void run_match(const MatchOptions& o) {
   std::optional<double> stereobm_ms;
   if (o.repeat > 1) {
     // OpenCV's StereoBM on the same images and range, same window, same number of runs.
+    const SearchedRange range = searched_range(config.params);
     eval::StereoBmRunner bm(left.width(), left.height(),
-                            {config.params.disp_min,
-                             config.params.disp_max - config.params.disp_min + 1, config.window});
+                            {range.min, range.max - range.min + 1, config.window});
     stereobm_ms = median_ms(o.repeat, [&] { bm.compute(left, right); });
   }
 
@@ -194,7 +194,9 @@ void run_match(const MatchOptions& o) {
   outputs.commit();
 
   std::optional<eval::DisparityMetrics> m;
-  if (truth) m = eval::evaluate_disparity(disparity, *truth, {}, config.params.disp_max);
+  if (truth)
+    m = eval::evaluate_disparity(disparity, *truth, {},
+                                 static_cast<float>(searched_range(config.params).max));
 
   if (o.json) {
     nlohmann::json j = {{"width", left.width()},

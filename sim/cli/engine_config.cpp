@@ -52,4 +52,8 @@ EngineConfig load_engine_config(const std::filesystem::path& path) {
   return config;
 }
 
+SearchedRange searched_range(const hls::EngineParams& params) {
+  return {params.disp_min, params.disp_max};
+}
+
 }  // namespace stereowalk::cli

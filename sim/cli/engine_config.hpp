@@ -17,4 +17,13 @@ struct EngineConfig {
 // regmap/stereo_regs.toml in lower case. Throws InputError naming the file, key and problem.
 EngineConfig load_engine_config(const std::filesystem::path& path);
 
+// The disparities the engine searches with these parameters (DISP_MIN..DISP_MAX). The one place
+// that says so: scoring against ground truth counts only true disparities up to `max` (what the
+// engine can reach), the OpenCV baselines start at `min`, the colour maps end at `max`.
+struct SearchedRange {
+  int min = 0;
+  int max = 0;
+};
+SearchedRange searched_range(const hls::EngineParams& params);
+
 }  // namespace stereowalk::cli

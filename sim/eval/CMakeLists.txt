@@ -1,6 +1,7 @@
-# Accuracy metrics against ground truth, the OpenCV baselines (StereoBM, StereoSGBM) and
-# histogram plots (PNG).
-add_library(stereowalk_eval src/metrics.cpp src/opencv_baselines.cpp src/histogram_plot.cpp)
+# Accuracy metrics against ground truth, sparsification, the OpenCV baselines (StereoBM,
+# StereoSGBM), stereo data set folders (dataset.yaml) and plots (PNG: histograms, sparsification).
+add_library(stereowalk_eval src/metrics.cpp src/opencv_baselines.cpp src/histogram_plot.cpp
+  src/sparsification.cpp src/sparsification_plot.cpp src/stereo_dataset.cpp)
 target_include_directories(stereowalk_eval PUBLIC include)
 target_link_libraries(stereowalk_eval PUBLIC stereowalk_hls PRIVATE opencv_core opencv_calib3d
   opencv_imgproc opencv_imgcodecs stereowalk_io

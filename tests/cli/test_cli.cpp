@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -14,6 +16,7 @@
 
 #include "../common/run_command.hpp"
 #include "stereowalk/io/image_io.hpp"
+#include "stereowalk/io/pfm.hpp"
 #include "stereowalk/io/ply.hpp"
 
 namespace fs = std::filesystem;
@@ -544,6 +547,155 @@ TEST_F(CliTest, NavRejectsBadInput) {
                   "'start'");
   expect_rejected("nav --engine gpu", "--engine");
   expect_rejected("nav --max-steps 0", "--max-steps");
+}
+
+}  // namespace
+
+namespace {
+
+// `evaluate --dataset` on a small data set made here: two scenes cropped from tests/data
+// (tsukuba as PPM with a per-scene scale of 16, cones as PNG with the file's scale of 4).
+class EvaluateDatasetTest : public CliTest {
+ protected:
+  // Crops rows y0.., columns x0.. (w x h) of a Middlebury scene into dir/name. right_w: the
+  // right image's width (!= w makes a scene of mismatched sizes).
+  static void crop_scene(const fs::path& from, const fs::path& to, const std::string& ext,
+                         int x0, int y0, int w, int h, int right_w = 0) {
+    fs::create_directories(to);
+    const auto crop = [&](const std::string& in, const std::string& out, int flags, int width) {
+      const cv::Mat m = cv::imread((from / in).string(), flags);
+      ASSERT_FALSE(m.empty()) << from / in;
+      ASSERT_TRUE(cv::imwrite((to / out).string(), m(cv::Rect(x0, y0, width, h)).clone()));
+    };
+    crop("left" + ext, "left" + ext, cv::IMREAD_UNCHANGED, w);
+    crop("right" + ext, "right" + ext, cv::IMREAD_UNCHANGED, right_w > 0 ? right_w : w);
+    crop("gt.pgm", "gt.pgm", cv::IMREAD_GRAYSCALE, w);
+    crop("nonocc.png", "nonocc.png", cv::IMREAD_GRAYSCALE, w);
+  }
+
+  fs::path make_dataset(const std::string& name, const std::string& yaml =
+                            "scale: 4\nscenes: {tsukuba: {scale: 16}}\n") {
+    const fs::path set = dir_ / name;
+    const fs::path data(STEREOWALK_TEST_DATA);
+    crop_scene(data / "middlebury/cones", set / "cones", ".png", 150, 100, 200, 150);
+    crop_scene(data / "middlebury/tsukuba", set / "tsukuba", ".ppm", 100, 60, 200, 150);
+    if (!yaml.empty()) std::ofstream(set / "dataset.yaml") << yaml;
+    return set;
+  }
+};
+
+TEST_F(EvaluateDatasetTest, ScoresEveryScene) {
+  const fs::path set = make_dataset("set");
+  const fs::path out = dir_ / "out";
+  const CmdResult r = run("evaluate --dataset " + set.string() + " --json --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);  // nothing but the JSON on stdout
+  ASSERT_EQ(j["scenes"].size(), 2u);
+  EXPECT_EQ(j["scenes"][0]["name"], "cones");
+  EXPECT_EQ(j["scenes"][1]["name"], "tsukuba");
+  long scored = 0, bm_estimated = 0;
+  for (const auto& s : j["scenes"]) {
+    for (const char* m : {"engine", "opencv_stereobm", "opencv_stereosgbm"}) {
+      const double density = s[m]["density"].get<double>();
+      EXPECT_GT(density, 0.0) << s["name"] << " " << m;
+      EXPECT_LE(density, 1.0) << s["name"] << " " << m;
+      EXPECT_EQ(s[m]["scored"], s["engine"]["scored"]) << "every method on the same pixels";
+    }
+    scored += s["engine"]["scored"].get<long>();
+    bm_estimated += s["opencv_stereobm"]["estimated"].get<long>();
+    const auto& sp = s["engine"]["sparsification"];
+    ASSERT_EQ(sp["curve"].size(), 20u);
+    for (std::size_t i = 0; i < 20; ++i)
+      EXPECT_LE(sp["oracle"][i].get<double>(), sp["curve"][i].get<double>() + 1e-12);
+    EXPECT_LE(sp["oracle_area"].get<double>(), sp["area"].get<double>());
+    // At q = 1 every pixel with a disparity counts: at least the VALID ones.
+    EXPECT_GE(sp["pixels"].get<long>(), s["engine"]["estimated"].get<long>());
+    EXPECT_EQ(s["engine"]["at_stereobm_density"]["stereobm_pixels"],
+              s["opencv_stereobm"]["estimated"]);
+  }
+  EXPECT_EQ(j["total"]["engine"]["scored"].get<long>(), scored);
+  EXPECT_EQ(j["total"]["engine"]["at_stereobm_density"]["stereobm_pixels"].get<long>(),
+            bm_estimated);
+  for (const char* f : {"sparsification.png", "evaluate.json", "cones/engine.pfm",
+                        "cones/engine.png", "cones/opencv_stereobm.pfm",
+                        "cones/opencv_stereosgbm.pfm", "tsukuba/engine.pfm"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream in(out / "evaluate.json");
+  EXPECT_EQ(nlohmann::json::parse(in), j);
+  EXPECT_FALSE(cv::imread((out / "sparsification.png").string()).empty());
+  EXPECT_EQ(stereowalk::io::read_luma(out / "cones" / "engine.png").width(), 200);
+
+  // The single-pair mode on one scene of it gives the same numbers (same range and window).
+  const fs::path c = set / "cones";
+  const CmdResult one = run("evaluate " + (c / "left.png").string() + " " +
+                            (c / "right.png").string() + " --truth " + (c / "gt.pgm").string() +
+                            " --truth-scale 4 --mask " + (c / "nonocc.png").string() + " --json");
+  ASSERT_EQ(one.status, 0) << one.out;
+  const auto p = nlohmann::json::parse(one.out);
+  EXPECT_EQ(p["model"]["bad1"], j["scenes"][0]["engine"]["bad1"]);
+  EXPECT_EQ(p["model"]["density"], j["scenes"][0]["engine"]["density"]);
+  EXPECT_EQ(p["opencv_stereobm"]["bad1"], j["scenes"][0]["opencv_stereobm"]["bad1"]);
+  EXPECT_EQ(p["opencv_stereosgbm"]["rms_subpixel"],
+            j["scenes"][0]["opencv_stereosgbm"]["rms_subpixel"]);
+
+  // A PFM ground truth is taken as is: tsukuba's gt / 16 as gt.pfm gives the same numbers.
+  const fs::path t = set / "tsukuba";
+  const cv::Mat gt = cv::imread((t / "gt.pgm").string(), cv::IMREAD_GRAYSCALE);
+  stereowalk::Plane<float> pfm(gt.cols, gt.rows, std::numeric_limits<float>::infinity());
+  for (int y = 0; y < gt.rows; ++y)
+    for (int x = 0; x < gt.cols; ++x)
+      if (gt.at<std::uint8_t>(y, x) != 0)
+        pfm.at(x, y) = static_cast<float>(gt.at<std::uint8_t>(y, x) / 16.0);
+  stereowalk::io::write_pfm(t / "gt.pfm", pfm);
+  fs::remove(t / "gt.pgm");
+  const CmdResult again = run("evaluate --dataset " + set.string() + " --json");
+  ASSERT_EQ(again.status, 0) << again.out;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["scenes"][1]["engine"], j["scenes"][1]["engine"]);
+
+  // The table.
+  const CmdResult table = run("evaluate --dataset " + set.string());
+  ASSERT_EQ(table.status, 0) << table.out;
+  for (const char* s : {"cones", "tsukuba", "TOTAL", "StereoBM", "StereoSGBM"})
+    EXPECT_NE(table.out.find(s), std::string::npos) << s << "\n" << table.out;
+  std::cout << table.out;
+}
+
+TEST_F(EvaluateDatasetTest, RejectsBadDatasets) {
+  const fs::path no_yaml = make_dataset("no_yaml", "");
+  expect_rejected("evaluate --dataset " + no_yaml.string(), "no_yaml/dataset.yaml: no such file");
+  expect_rejected("evaluate --dataset " + make_dataset("neg", "scale: -3\n").string(),
+                  "neg/dataset.yaml: 'scale' must be a positive number, not -3");
+  expect_rejected("evaluate --dataset " + make_dataset("word", "scale: three\n").string(),
+                  "word/dataset.yaml: 'scale' must be a positive number, not 'three'");
+  expect_rejected("evaluate --dataset " +
+                      make_dataset("over", "scale: 4\nscenes: {tsukuba: {scale: 0}}\n").string(),
+                  "over/dataset.yaml: 'scenes.tsukuba.scale' must be a positive number");
+  expect_rejected("evaluate --dataset " +
+                      make_dataset("ghost", "scale: 4\nscenes: {venus: {scale: 8}}\n").string(),
+                  "ghost/dataset.yaml: 'scenes.venus': no scene folder");
+  expect_rejected("evaluate --dataset " + make_dataset("typo", "scael: 4\n").string(),
+                  "typo/dataset.yaml: 'scael' is not a key");
+  expect_rejected("evaluate --dataset " + make_dataset("syntax", "scale: [4\n").string(),
+                  "syntax/dataset.yaml: not valid YAML: line 1");
+  expect_rejected("evaluate --dataset " + make_dataset("noscale", "scenes: {tsukuba: {scale: 16}}\n").string(),
+                  "noscale/dataset.yaml: no 'scale' for scene 'cones'");
+
+  const fs::path no_mask = make_dataset("no_mask");
+  fs::remove(no_mask / "cones" / "nonocc.png");
+  expect_rejected("evaluate --dataset " + no_mask.string(), "no_mask/cones/nonocc.png: no such file");
+
+  const fs::path sizes = make_dataset("sizes");
+  crop_scene(fs::path(STEREOWALK_TEST_DATA) / "middlebury/tsukuba", sizes / "tsukuba", ".ppm", 100,
+             60, 200, 150, 180);
+  expect_rejected("evaluate --dataset " + sizes.string(),
+                  "sizes/tsukuba/right.ppm: 180x150 pixels, but left.ppm is 200x150");
+
+  expect_rejected("evaluate --dataset " + (dir_ / "nowhere").string(), "nowhere: no such directory");
+  const fs::path c = make_dataset("both") / "cones";
+  expect_rejected("evaluate --dataset " + (dir_ / "both").string() + " " + (c / "left.png").string() +
+                      " " + (c / "right.png").string(),
+                  "no LEFT with it");
+  expect_rejected("evaluate " + (c / "left.png").string(), "needs LEFT RIGHT --truth");
 }
 
 }  // namespace

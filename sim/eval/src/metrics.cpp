@@ -5,6 +5,27 @@
 
 namespace stereowalk::eval {
 
+namespace {
+
+// The ratios from the counts and sums.
+DisparityMetrics finish(DisparityMetrics m) {
+  if (m.scored > 0) {
+    m.density = double(m.estimated) / double(m.scored);
+    m.bad1_all = double(m.bad1_pixels + (m.scored - m.estimated)) / double(m.scored);
+  }
+  if (m.estimated > 0) {
+    m.bad1 = double(m.bad1_pixels) / double(m.estimated);
+    m.bad2 = double(m.bad2_pixels) / double(m.estimated);
+  }
+  if (m.subpixel_pixels > 0) {
+    m.rms = std::sqrt(m.subpixel_sq / double(m.subpixel_pixels));
+    m.mean_abs = m.subpixel_abs / double(m.subpixel_pixels);
+  }
+  return m;
+}
+
+}  // namespace
+
 DisparityMetrics evaluate_disparity(const Plane<float>& estimate, const Plane<float>& truth,
                                     const Plane<std::uint8_t>& mask, float max_truth) {
   if (estimate.width() != truth.width() || estimate.height() != truth.height())
@@ -12,8 +33,6 @@ DisparityMetrics evaluate_disparity(const Plane<float>& estimate, const Plane<fl
   if (!mask.empty() && (mask.width() != truth.width() || mask.height() != truth.height()))
     throw std::invalid_argument("mask and ground truth differ in size");
   DisparityMetrics m;
-  long bad1 = 0, bad2 = 0, good = 0;
-  double sq = 0.0, abs_sum = 0.0;
   for (int y = 0; y < truth.height(); ++y)
     for (int x = 0; x < truth.width(); ++x) {
       const float t = truth.at(x, y);
@@ -24,27 +43,29 @@ DisparityMetrics evaluate_disparity(const Plane<float>& estimate, const Plane<fl
       if (!std::isfinite(e)) continue;
       ++m.estimated;
       const double err = std::abs(double(e) - t);
-      if (err > 1.0) ++bad1;
-      if (err > 2.0) ++bad2;
+      if (err > 1.0) ++m.bad1_pixels;
+      if (err > 2.0) ++m.bad2_pixels;
       if (err <= 1.0) {
-        ++good;
-        sq += err * err;
-        abs_sum += err;
+        ++m.subpixel_pixels;
+        m.subpixel_sq += err * err;
+        m.subpixel_abs += err;
       }
     }
-  if (m.scored > 0) {
-    m.density = double(m.estimated) / double(m.scored);
-    m.bad1_all = double(bad1 + (m.scored - m.estimated)) / double(m.scored);
+  return finish(m);
+}
+
+DisparityMetrics pool(const std::vector<DisparityMetrics>& parts) {
+  DisparityMetrics m;
+  for (const DisparityMetrics& p : parts) {
+    m.scored += p.scored;
+    m.estimated += p.estimated;
+    m.bad1_pixels += p.bad1_pixels;
+    m.bad2_pixels += p.bad2_pixels;
+    m.subpixel_pixels += p.subpixel_pixels;
+    m.subpixel_sq += p.subpixel_sq;
+    m.subpixel_abs += p.subpixel_abs;
   }
-  if (m.estimated > 0) {
-    m.bad1 = double(bad1) / double(m.estimated);
-    m.bad2 = double(bad2) / double(m.estimated);
-  }
-  if (good > 0) {
-    m.rms = std::sqrt(sq / double(good));
-    m.mean_abs = abs_sum / double(good);
-  }
-  return m;
+  return finish(m);
 }
 
 PairedSubpixel paired_subpixel_rms(const Plane<float>& a, const Plane<float>& b,

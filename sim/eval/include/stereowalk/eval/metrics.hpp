@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "stereowalk/hls/plane.hpp"
 
@@ -16,6 +17,9 @@ struct DisparityMetrics {
   double bad1_all = 0.0;    // fraction of scored pixels that are missing or off by > 1 px
   double rms = 0.0;         // RMS error over estimated pixels with |error| <= 1 px (sub-pixel)
   double mean_abs = 0.0;    // mean |error| over estimated pixels with |error| <= 1 px
+  // The counts and sums behind the ratios (so that images can be pooled).
+  long bad1_pixels = 0, bad2_pixels = 0, subpixel_pixels = 0;  // > 1 px, > 2 px, <= 1 px
+  double subpixel_sq = 0.0, subpixel_abs = 0.0;                // sums over the <= 1 px pixels
 };
 
 // estimate, truth: disparities in pixels, non-finite = none. mask: nonzero = score this pixel
@@ -24,6 +28,10 @@ struct DisparityMetrics {
 DisparityMetrics evaluate_disparity(const Plane<float>& estimate, const Plane<float>& truth,
                                     const Plane<std::uint8_t>& mask = {},
                                     float max_truth = 1e30f);
+
+// Several images taken together: the ratios over every scored pixel of all of them (not a
+// mean of the images' ratios).
+DisparityMetrics pool(const std::vector<DisparityMetrics>& parts);
 
 // Sub-pixel RMS of two estimates on the same pixels: those where both are within 1 px of the
 // truth (so that neither method's choice of pixels favours it).
