@@ -66,7 +66,7 @@ EngineConfig load_engine_config(const std::filesystem::path& path) {
 }
 
 SearchedRange searched_range(const hls::EngineParams& params) {
-  return {params.disp_min, params.disp_max};
+  return {params.first_disparity(), params.last_disparity()};
 }
 
 }  // namespace stereowalk::cli
