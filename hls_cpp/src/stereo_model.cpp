@@ -52,8 +52,8 @@ std::optional<std::string> EngineParams::check(int image_width, int image_height
            " pixels a " + std::to_string(window) + "x" + std::to_string(window) +
            " window of 7x7 census codes reads";
   if (image_width < 2 * q + 3 + first_disparity())
-    return "disparities starting at DISP_OFFSET + DISP_MIN = " + std::to_string(first_disparity()) +
-           " do not fit an image " + std::to_string(image_width) + " pixels wide with a " +
+    return "the first disparity DISP_OFFSET + DISP_MIN = " + std::to_string(first_disparity()) +
+           " does not fit an image " + std::to_string(image_width) + " pixels wide with a " +
            std::to_string(window) + "-pixel window (needs width >= " + std::to_string(2 * q + 3) +
            " + DISP_OFFSET + DISP_MIN)";
   return std::nullopt;
@@ -111,12 +111,24 @@ void store(DisparityFrame& frame, int x, int y, const PixelOut& p) {
   frame.flags.at(x, y) = p.flags;
 }
 
-// Rows [first, last) of `image`'s census codes into `out` (threads split the rows).
+// Rows [first, last) of `image`'s census codes into `out` (threads split the rows): census_code,
+// one neighbour at a time along the whole row so that the comparisons vectorize.
 void census_rows(const Plane<std::uint8_t>& image, int first, int last, Plane<CensusCode>& out) {
   constexpr int r = kCensusRadius;
-  for (int y = std::max(first, r); y < std::min(last, image.height() - r); ++y)
-    for (int x = r; x < image.width() - r; ++x)
-      out.at(x, y) = census_code([&](int dx, int dy) { return image.at(x + dx, y + dy); });
+  const int x_end = image.width() - r;
+  for (int y = std::max(first, r); y < std::min(last, image.height() - r); ++y) {
+    CensusCode* __restrict code = out.row(y);
+    const std::uint8_t* __restrict centre = image.row(y);
+    int k = 0;
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const std::uint8_t* __restrict neighbour = image.row(y + dy) + dx;
+        for (int x = r; x < x_end; ++x)
+          code[x] |= CensusCode{neighbour[x] > centre[x]} << k;
+        ++k;
+      }
+  }
 }
 
 template <typename Work>
@@ -132,25 +144,27 @@ void parallel_rows(int rows, int threads, Work work) {
 // Computes the output rows [row_begin, row_end) of a frame. The structure is the hardware's:
 // per disparity unit a column sum of Hamming costs over the window's rows, updated recursively as
 // the window moves down one row (the entering row's costs added, the leaving row's, kept in a
-// ring of Win rows, subtracted), a running box sum along the row, then the minima. Costs are
-// stored [column][unit] with 64 units per column, so the per-unit loops vectorize.
+// ring of Win rows, subtracted), a box sum along the row, then the minima. Every array is
+// [unit][column], so each stage is a loop along the row that vectorizes; the minima carry
+// (cost << 6 | unit), whose minimum is the smallest cost at the smallest unit.
 template <int Win>
 class RowBand {
  public:
   static constexpr int kA = Win / 2;
   static constexpr int kQ = kCensusRadius + kA;
-  static constexpr int kU = kMaxDisparities;
+  static constexpr int kUnitBits = 6;
+  static_assert(kMaxDisparities == 1 << kUnitBits);
 
   RowBand(const Plane<CensusCode>& census_l, const Plane<CensusCode>& census_r,
           const EngineParams& params)
       : cl_(census_l), cr_(census_r), params_(params), width_(census_l.width()),
         lo_(params.first_disparity()), hi_(params.last_disparity()), units_(hi_ - lo_ + 1) {
-    const auto cells = static_cast<std::size_t>(width_) * kU;
+    const auto cells = static_cast<std::size_t>(width_) * static_cast<std::size_t>(units_);
     col_.assign(cells, 0);
     cost_.assign(cells, 0);
     for (auto& ring_row : ring_) ring_row.assign(cells, 0);
     entering_.assign(cells, 0);
-    right_best_.assign(static_cast<std::size_t>(width_), 0);
+    for (auto* v : {&best_, &second_, &right_best_}) v->assign(static_cast<std::size_t>(width_), 0);
   }
 
   void run(int row_begin, int row_end, DisparityFrame& out) {
@@ -161,25 +175,28 @@ class RowBand {
   }
 
  private:
-  std::uint8_t* ring_row(int census_row) { return ring_[census_row % Win].data(); }
+  std::size_t at(int unit, int x) const {
+    return static_cast<std::size_t>(unit) * static_cast<std::size_t>(width_) +
+           static_cast<std::size_t>(x);
+  }
 
-  // Hamming costs of census row yy for every column and unit (0 where the right code is outside).
+  // Hamming costs of census row yy per unit and column (0 where x - d is left of the image;
+  // the columns whose right code lies in the census border are never summed into a cost).
   void hamming_row(int yy, std::uint8_t* h) const {
-    const CensusCode* l = cl_.row(yy);
-    const CensusCode* r = cr_.row(yy);
-    for (int x = 0; x < width_; ++x) {
-      std::uint8_t* hx = h + static_cast<std::size_t>(x) * kU;
-      const CensusCode lx = l[x];
-      const int u_end = std::clamp(x - kCensusRadius - lo_ + 1, 0, units_);  // x - d >= 3
-      for (int u = 0; u < u_end; ++u) hx[u] = static_cast<std::uint8_t>(hamming(lx, r[x - lo_ - u]));
-      std::fill(hx + u_end, hx + kU, std::uint8_t{0});
+    const CensusCode* __restrict l = cl_.row(yy);
+    const CensusCode* __restrict r = cr_.row(yy);
+    for (int u = 0; u < units_; ++u) {
+      const int d = std::min(lo_ + u, width_);
+      std::uint8_t* __restrict hu = h + at(u, 0);
+      std::fill(hu, hu + d, std::uint8_t{0});
+      for (int x = d; x < width_; ++x) hu[x] = static_cast<std::uint8_t>(hamming(l[x], r[x - d]));
     }
   }
 
   void init_columns(int y) {
     std::fill(col_.begin(), col_.end(), std::uint16_t{0});
     for (int j = y - kA; j <= y + kA; ++j) {
-      std::uint8_t* h = ring_row(j);
+      std::uint8_t* h = ring_[static_cast<std::size_t>(j % Win)].data();
       hamming_row(j, h);
       for (std::size_t i = 0; i < col_.size(); ++i) col_[i] = static_cast<std::uint16_t>(col_[i] + h[i]);
     }
@@ -187,12 +204,10 @@ class RowBand {
 
   // The window moves down one row: census row y + a enters, y - a - 1 leaves (same ring slot).
   void advance_columns(int y) {
-    std::uint8_t* h = ring_row(y + kA);
-    std::vector<std::uint8_t>& entering = entering_;
-    hamming_row(y + kA, entering.data());
+    std::uint8_t* __restrict ring = ring_[static_cast<std::size_t>((y + kA) % Win)].data();
+    std::uint8_t* __restrict in = entering_.data();
+    hamming_row(y + kA, in);
     std::uint16_t* __restrict c = col_.data();
-    const std::uint8_t* __restrict in = entering.data();
-    std::uint8_t* __restrict ring = h;
     for (std::size_t i = 0; i < col_.size(); ++i) {
       c[i] = static_cast<std::uint16_t>(c[i] + in[i] - ring[i]);
       ring[i] = in[i];
@@ -201,54 +216,54 @@ class RowBand {
 
   void compute_row(int y, DisparityFrame& out) {
     const int x_end = width_ - kQ;
-    // Box sums along the row, running: cost(x) = cost(x - 1) + col(x + a) - col(x - a - 1).
-    std::uint16_t* __restrict cost = cost_.data();
-    const std::uint16_t* __restrict col = col_.data();
-    {
-      std::uint16_t* c0 = cost + static_cast<std::size_t>(kQ) * kU;
-      std::fill(c0, c0 + kU, std::uint16_t{0});
-      for (int i = -kA; i <= kA; ++i) {
-        const std::uint16_t* ci = col + static_cast<std::size_t>(kQ + i) * kU;
-        for (int u = 0; u < kU; ++u) c0[u] = static_cast<std::uint16_t>(c0[u] + ci[u]);
+    // Unit u is searched at x >= q + lo + u (the right window inside the image).
+    auto first_x = [&](int u) { return std::min(kQ + lo_ + u, x_end); };
+    for (int u = 0; u < units_; ++u) {
+      const std::uint16_t* __restrict col = col_.data() + at(u, 0);
+      std::uint16_t* __restrict cost = cost_.data() + at(u, 0);
+      for (int x = first_x(u); x < x_end; ++x) {
+        std::uint32_t sum = 0;
+        for (int i = -kA; i <= kA; ++i) sum += col[x + i];
+        cost[x] = static_cast<std::uint16_t>(sum);
       }
     }
-    for (int x = kQ + 1; x < x_end; ++x) {
-      std::uint16_t* cx = cost + static_cast<std::size_t>(x) * kU;
-      const std::uint16_t* prev = cx - kU;
-      const std::uint16_t* enter = col + static_cast<std::size_t>(x + kA) * kU;
-      const std::uint16_t* leave = col + static_cast<std::size_t>(x - kA - 1) * kU;
-      for (int u = 0; u < kU; ++u) cx[u] = static_cast<std::uint16_t>(prev[u] + enter[u] - leave[u]);
+    std::uint32_t* __restrict best = best_.data();
+    std::uint32_t* __restrict second = second_.data();
+    std::uint32_t* __restrict right_best = right_best_.data();
+    std::fill(best_.begin(), best_.end(), ~0u);
+    std::fill(second_.begin(), second_.end(), kCostNone);
+    std::fill(right_best_.begin(), right_best_.end(), ~0u);
+    for (int u = 0; u < units_; ++u) {
+      const std::uint16_t* __restrict cost = cost_.data() + at(u, 0);
+      for (int x = first_x(u); x < x_end; ++x)
+        best[x] = std::min(best[x], std::uint32_t{cost[x]} << kUnitBits | std::uint32_t(u));
+      // The right view: right pixel xr meets unit u at left pixel xr + lo + u.
+      const std::uint16_t* __restrict diagonal = cost + lo_ + u;
+      for (int xr = kQ; xr < x_end - lo_ - u; ++xr)
+        right_best[xr] = std::min(right_best[xr], std::uint32_t{diagonal[xr]} << kUnitBits | std::uint32_t(u));
     }
-    // The right view's best disparity per right column: the diagonal cost(xr + d, d).
-    for (int xr = kQ; xr < x_end; ++xr) {
-      const int u_end = std::min(units_, x_end - xr - lo_);  // xr + d <= width - 1 - q
-      std::uint32_t best = kCostNone + 1;
-      int best_u = 0;
-      for (int u = 0; u < u_end; ++u) {
-        const std::uint32_t c = cost[static_cast<std::size_t>(xr + lo_ + u) * kU + u];
-        if (c < best) { best = c; best_u = u; }
+    for (int u = 0; u < units_; ++u) {
+      const std::uint16_t* __restrict cost = cost_.data() + at(u, 0);
+      for (int x = first_x(u); x < x_end; ++x) {
+        const int bu = static_cast<int>(best[x] & (kMaxDisparities - 1));
+        const bool far = u < bu - 1 || u > bu + 1;
+        second[x] = far ? std::min<std::uint32_t>(second[x], cost[x]) : second[x];
       }
-      right_best_[xr] = lo_ + best_u;
     }
     for (int x = kQ; x < x_end; ++x) {
       const int last_d = std::min(hi_, x - kQ);
       const int n = last_d - lo_ + 1;
       CostSearch s;
+      int right_d = 0;
       if (n >= 3) {
-        const std::uint16_t* cx = cost + static_cast<std::size_t>(x) * kU;
-        int bu = 0;
-        for (int u = 1; u < n; ++u) if (cx[u] < cx[bu]) bu = u;
-        std::uint32_t second = kCostNone;
-        for (int u = 0; u < n; ++u)
-          if ((u < bu - 1 || u > bu + 1) && cx[u] < second) second = cx[u];
-        s.best = cx[bu];
+        const int bu = static_cast<int>(best[x] & (kMaxDisparities - 1));
+        s.best = best[x] >> kUnitBits;
         s.best_d = lo_ + bu;
-        s.minus = bu > 0 ? cx[bu - 1] : kCostNone;
-        s.plus = bu + 1 < n ? cx[bu + 1] : kCostNone;
-        s.second = second;
+        s.minus = bu > 0 ? cost_[at(bu - 1, x)] : kCostNone;
+        s.plus = bu + 1 < n ? cost_[at(bu + 1, x)] : kCostNone;
+        s.second = second[x];
+        right_d = lo_ + static_cast<int>(right_best[x - s.best_d] & (kMaxDisparities - 1));
       }
-      const int xr = x - s.best_d;
-      const int right_d = (n >= 3 && xr >= kQ) ? right_best_[xr] : s.best_d;
       store(out, x, y, finish_pixel_inline(s, last_d, right_d, params_));
     }
   }
@@ -261,7 +276,7 @@ class RowBand {
   std::vector<std::uint16_t> col_, cost_;
   std::array<std::vector<std::uint8_t>, Win> ring_;
   std::vector<std::uint8_t> entering_;
-  std::vector<int> right_best_;
+  std::vector<std::uint32_t> best_, second_, right_best_;
 };
 
 template <int Win>

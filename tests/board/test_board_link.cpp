@@ -79,13 +79,14 @@ TEST_P(BoardLink, CommittedParametersReachTheNextFrameBitExact) {
   hls::EngineParams p = hls::EngineParams::defaults();
   p.disp_min = 6;
   p.disp_max = 44;
-  p.score_min = 100;
+  p.disp_offset = 3;
+  p.uniqueness = 40;
   p.reliability_min = 40;
-  p.ambiguity_min = 24;
+  p.lr_max_diff = 2;
   const std::vector<std::pair<std::uint8_t, std::uint8_t>> set = {
-      {rm::kDispMin.address, p.disp_min}, {rm::kDispMax.address, p.disp_max},
-      {rm::kScoreMin.address, p.score_min}, {rm::kReliabilityMin.address, p.reliability_min},
-      {rm::kAmbiguityMin.address, p.ambiguity_min}};
+      {rm::kDispMin.address, p.disp_min},     {rm::kDispMax.address, p.disp_max},
+      {rm::kDispOffset.address, p.disp_offset}, {rm::kUniqueness.address, p.uniqueness},
+      {rm::kReliabilityMin.address, p.reliability_min}, {rm::kLrMaxDiff.address, p.lr_max_diff}};
   client.commit(set);
   const cosim::CosimReport r = b.finish_frames();
   ASSERT_TRUE(r.ok()) << r.mismatches() << " mismatches, " << r.frames.size() << " of "

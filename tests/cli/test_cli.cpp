@@ -165,6 +165,10 @@ TEST_F(CliTest, MatchRejectsRangeThatDoesNotFit) {
   std::ofstream(narrow, std::ios::binary) << "P5\n40 40\n255\n" << std::string(1600, '\x40');
   const std::string cfg = write_file("c.json", R"({"disp_min": 40, "disp_max": 63})");
   expect_rejected("match " + narrow + " " + narrow + " --config " + cfg, "does not fit");
+  // The offset moves the whole range: 30 + 0 leaves no column with three candidates either.
+  const std::string offset = write_file("o.json", R"({"disp_offset": 30})");
+  expect_rejected("match " + narrow + " " + narrow + " --config " + offset,
+                  "DISP_OFFSET + DISP_MIN = 30 does not fit an image 40 pixels wide");
 }
 
 TEST_F(CliTest, MatchRejectsBadConfigValues) {
@@ -172,6 +176,12 @@ TEST_F(CliTest, MatchRejectsBadConfigValues) {
   const std::string pair = (s / "left.png").string() + " " + (s / "right.png").string();
   expect_rejected("match " + pair + " --config " + write_file("a.json", R"({"disp_max": 64})"),
                   "\"disp_max\" = 64 is outside its range 2..63");
+  for (const char* key : {"disp_offset", "lr_max_diff"})
+    expect_rejected("match " + pair + " --config " +
+                        write_file(std::string(key) + ".json", "{\"" + std::string(key) + "\": 64}"),
+                    "\"" + std::string(key) + "\" = 64 is outside its range 0..63");
+  expect_rejected("match " + pair + " --config " + write_file("u.json", R"({"uniqueness": 256})"),
+                  "\"uniqueness\" = 256 is outside its range 0..255");
   expect_rejected("match " + pair + " --config " + write_file("b.json", R"({"disp_min": 30, "disp_max": 31})"),
                   "DISP_MIN + 2");
   expect_rejected("match " + pair + " --config " + write_file("c.json", R"({"window": 8})"),
@@ -344,13 +354,13 @@ TEST_F(CliTest, LinkOnTheModelBoard) {
   EXPECT_NE(bad.out.find("b.link:1:"), std::string::npos) << bad.out;
   // Numbers are decimal (a leading zero is no octal) or 0x hexadecimal.
   const CmdResult num = run("link --engine model --json --script " +
-                            write_file("n.link", "write SCRATCH 010\nwrite TEXTURE_MIN 0x1F\n"
-                                                 "write SCORE_MIN 08\n"));
+                            write_file("n.link", "write SCRATCH 010\nwrite DISP_OFFSET 0x1F\n"
+                                                 "write UNIQUENESS 08\n"));
   ASSERT_EQ(num.status, 0) << num.out;
   const auto n = nlohmann::json::parse(num.out.substr(0, num.out.find('\n')));
   EXPECT_EQ(n["registers"]["fpga"]["SCRATCH"], 10);
-  EXPECT_EQ(n["registers"]["fpga"]["TEXTURE_MIN"], 31);
-  EXPECT_EQ(n["registers"]["fpga"]["SCORE_MIN"], 8);
+  EXPECT_EQ(n["registers"]["fpga"]["DISP_OFFSET"], 31);
+  EXPECT_EQ(n["registers"]["fpga"]["UNIQUENESS"], 8);
   for (const char* v : {"1e3", "0x", "-1", "0x1FF", "12a"}) {
     const CmdResult refused = run("link --engine model --script " +
                                   write_file("v.link", std::string("write SCRATCH ") + v + "\n"));

@@ -332,9 +332,10 @@ TEST_F(FirmwareLink, RegisterWriteFollowsTheMapForEveryAddressAndValue) {
       acks += want == LINK_OK;
     }
   }
-  // CTRL 8, DISP_MIN 62, DISP_MAX 62, 4 x 256, OUTPUT_MODE 3, SCRATCH 256, RECT_CTRL 4,
-  // MAP_ADDR_LO 256, MAP_ADDR_HI 32, MAP_DATA 256
-  EXPECT_EQ(acks, 8 + 62 + 62 + 4 * 256 + 3 + 256 + 4 + 256 + 32 + 256);
+  // CTRL 8, DISP_MIN 62, DISP_MAX 62, DISP_OFFSET 64, UNIQUENESS 256, LR_MAX_DIFF 64,
+  // RELIABILITY_MIN 256, OUTPUT_MODE 3, SCRATCH 256, RECT_CTRL 4, MAP_ADDR_LO 256, MAP_ADDR_HI 32,
+  // MAP_DATA 256
+  EXPECT_EQ(acks, 8 + 62 + 62 + 64 + 256 + 64 + 256 + 3 + 256 + 4 + 256 + 32 + 256);
 }
 
 TEST_F(FirmwareLink, BlockRead) {
@@ -473,9 +474,9 @@ TEST_F(FirmwareLink, ParamCommitWritesUnderHoldAndAnswersFrameCount) {
   for (int i = 0; i < 0x1234; ++i) board.fpga.frame_done();
   board.fpga.write(STEREO_REG_CTRL, 0);  // ENABLE off: the commit must leave it off
   board.fpga_writes.clear();
-  const Bytes pairs{STEREO_REG_DISP_MIN, 8,   STEREO_REG_DISP_MAX,        40,
-                    STEREO_REG_SCORE_MIN, 0,  STEREO_REG_OUTPUT_MODE,     1,
-                    STEREO_REG_TEXTURE_MIN, 9, STEREO_REG_RELIABILITY_MIN, 77};
+  const Bytes pairs{STEREO_REG_DISP_MIN,   8, STEREO_REG_DISP_MAX,        40,
+                    STEREO_REG_UNIQUENESS,  0, STEREO_REG_OUTPUT_MODE,     1,
+                    STEREO_REG_DISP_OFFSET, 9, STEREO_REG_RELIABILITY_MIN, 77};
   const Response r = transact(LINK_CMD_PARAM_COMMIT, pairs);
   ASSERT_EQ(r.status, LINK_OK);
   EXPECT_EQ(r.payload, (Bytes{0x34, 0x12}));
@@ -492,7 +493,8 @@ TEST_F(FirmwareLink, ParamCommitWritesUnderHoldAndAnswersFrameCount) {
 
   board.fpga.write(STEREO_REG_CTRL, STEREO_CTRL_ENABLE_MASK);
   ASSERT_TRUE(board.fpga.frame_start());
-  EXPECT_EQ(board.fpga.active_params(), (hls::EngineParams{8, 40, 9, 0, 16, 77}));
+  // LR_MAX_DIFF keeps its reset value 1.
+  EXPECT_EQ(board.fpga.active_params(), (hls::EngineParams{9, 8, 40, 0, 1, 77}));
   EXPECT_EQ(board.fpga.active_mode(), 1);
 }
 
@@ -500,9 +502,9 @@ TEST_F(FirmwareLink, ParamCommitWritesUnderHoldAndAnswersFrameCount) {
 // takes the old set or the whole new one, never a mix.
 TEST_F(FirmwareLink, ParamCommitIsTakenWholeByFrameStarts) {
   const hls::EngineParams old_params = board.fpga.active_params();
-  const hls::EngineParams new_params{10, 50, 1, 2, 3, 4};
-  const Bytes pairs{STEREO_REG_DISP_MIN, 10, STEREO_REG_DISP_MAX, 50, STEREO_REG_TEXTURE_MIN, 1,
-                    STEREO_REG_SCORE_MIN, 2, STEREO_REG_AMBIGUITY_MIN, 3,
+  const hls::EngineParams new_params{1, 10, 50, 2, 3, 4};
+  const Bytes pairs{STEREO_REG_DISP_MIN,   10, STEREO_REG_DISP_MAX,    50, STEREO_REG_DISP_OFFSET, 1,
+                    STEREO_REG_UNIQUENESS,  2, STEREO_REG_LR_MAX_DIFF,  3,
                     STEREO_REG_RELIABILITY_MIN, 4};
   std::vector<hls::EngineParams> seen;
   board.after_fpga_write = [&] {
@@ -531,19 +533,21 @@ TEST_F(FirmwareLink, ParamCommitRefusals) {
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {static_cast<std::uint8_t>(rm::kRegisters.size()), 0}),
             LINK_NACK_BAD_ADDRESS);
   // ... after good pairs: the whole set refused.
-  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_SCORE_MIN, 1, STEREO_REG_STATUS, 0}),
+  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_UNIQUENESS, 1, STEREO_REG_STATUS, 0}),
             LINK_NACK_READ_ONLY);
   // Ranges, and DISP_MAX >= DISP_MIN + 2 with the registers it leaves alone (MAX 63 now).
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_DISP_MIN, 62}), LINK_NACK_OUT_OF_RANGE);
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_OUTPUT_MODE, 3}), LINK_NACK_OUT_OF_RANGE);
+  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_DISP_OFFSET, 64}), LINK_NACK_OUT_OF_RANGE);
+  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_LR_MAX_DIFF, 64}), LINK_NACK_OUT_OF_RANGE);
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_DISP_MIN, 20, STEREO_REG_DISP_MAX, 21}),
             LINK_NACK_OUT_OF_RANGE);
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_DISP_MAX, 21, STEREO_REG_DISP_MIN, 20}),
             LINK_NACK_OUT_OF_RANGE);
   // Lengths: none, odd.
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {}), LINK_NACK_BAD_LENGTH);
-  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_SCORE_MIN}), LINK_NACK_BAD_LENGTH);
-  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_SCORE_MIN, 1, STEREO_REG_AMBIGUITY_MIN}),
+  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_UNIQUENESS}), LINK_NACK_BAD_LENGTH);
+  EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, {STEREO_REG_UNIQUENESS, 1, STEREO_REG_LR_MAX_DIFF}),
             LINK_NACK_BAD_LENGTH);
   EXPECT_EQ(register_dump(board), before);
   EXPECT_TRUE(board.fpga_writes.empty());
@@ -556,11 +560,11 @@ TEST_F(FirmwareLink, ParamCommitRefusals) {
   // 16 pairs is the most (LINK_PAYLOAD_MAX bytes): accepted.
   Bytes sixteen;
   for (int i = 0; i < 16; ++i) {
-    sixteen.push_back(STEREO_REG_AMBIGUITY_MIN);
+    sixteen.push_back(STEREO_REG_UNIQUENESS);
     sixteen.push_back(static_cast<std::uint8_t>(i));
   }
   EXPECT_EQ(status_of(LINK_CMD_PARAM_COMMIT, sixteen), LINK_OK);
-  EXPECT_EQ(board.fpga.peek(STEREO_REG_AMBIGUITY_MIN), 15);
+  EXPECT_EQ(board.fpga.peek(STEREO_REG_UNIQUENESS), 15);
 }
 
 TEST_F(FirmwareLink, StatusReportsEngineAndCounters) {
@@ -756,7 +760,7 @@ std::vector<Bytes> write_requests() {
       request(0x21, LINK_CMD_REG_WRITE, {STEREO_REG_SCRATCH, 0xA5}),
       request(0x00, LINK_CMD_CAM_WRITE, {0, CAMERA_REG_GAIN, 0x40}),
       request(0x7F, LINK_CMD_PARAM_COMMIT,
-              {STEREO_REG_DISP_MIN, 4, STEREO_REG_TEXTURE_MIN, 0, STEREO_REG_OUTPUT_MODE, 2}),
+              {STEREO_REG_DISP_MIN, 4, STEREO_REG_LR_MAX_DIFF, 0, STEREO_REG_OUTPUT_MODE, 2}),
       request(0xFE, LINK_CMD_BLOCK_WRITE, {STEREO_REG_DISP_MIN, 0, 33, 0, 0, 0, 0, 1}),
   };
 }

@@ -34,7 +34,7 @@ def _addresses(toml):
 
 _ENGINE, _CAMERA = _addresses("stereo_regs.toml"), _addresses("camera_regs.toml")
 ID, CTRL, DISP_MIN, DISP_MAX = _ENGINE["ID"], _ENGINE["CTRL"], _ENGINE["DISP_MIN"], _ENGINE["DISP_MAX"]
-TEXTURE_MIN, SCORE_MIN = _ENGINE["TEXTURE_MIN"], _ENGINE["SCORE_MIN"]
+DISP_OFFSET, UNIQUENESS = _ENGINE["DISP_OFFSET"], _ENGINE["UNIQUENESS"]
 OUTPUT_MODE, SCRATCH = _ENGINE["OUTPUT_MODE"], _ENGINE["SCRATCH"]
 REG_COUNT = len(_ENGINE)  # the addresses run 0 .. REG_COUNT - 1
 CAM_CHIP_ID, CAM_CTRL, CAM_GAIN, CAM_MEAN_LUMA = (_CAMERA["CHIP_ID"], _CAMERA["CTRL"],
@@ -96,8 +96,8 @@ def exchanges():
     yield req(seq(), REG_READ, [ID]), "reg read ID (the simulator's bus is plain RAM)"
     yield req(seq(), REG_WRITE, [SCRATCH, 0xA5]), "reg write SCRATCH"
     yield req(seq(), REG_READ, [SCRATCH]), "reg read SCRATCH"
-    yield req(seq(), BLOCK_WRITE, [TEXTURE_MIN, 5, 100, 20, 30]), \
-        "block write TEXTURE_MIN..RELIABILITY_MIN"
+    yield req(seq(), BLOCK_WRITE, [DISP_OFFSET, 5, 100, 20, 30]), \
+        "block write DISP_OFFSET..RELIABILITY_MIN"
     yield req(seq(), BLOCK_READ, [0, REG_COUNT]), "block read of all %d registers" % REG_COUNT
     yield req(seq(), PARAM_COMMIT, [DISP_MIN, 4, DISP_MAX, 40, OUTPUT_MODE, 1]), \
         "param commit DISP_MIN, DISP_MAX, OUTPUT_MODE"
@@ -112,7 +112,7 @@ def exchanges():
     yield req(seq(), MAP_WRITE, [0x08, 0x01] + list(range(0x40, 0x50))), \
         "map write 16 bytes at 0x0108 (MAP_ADDR_LO, _HI, then MAP_DATA per byte)"
     yield req(seq(), MAP_WRITE, [0xFF, 0x1F, 1, 2]), "map write past the map's 8 KiB: bad address"
-    yield req(seq(), BLOCK_WRITE, [SCORE_MIN, 1, 2, 3, 0x40]), \
+    yield req(seq(), BLOCK_WRITE, [UNIQUENESS, 1, 2, 3, 0x40]), \
         "block write ending in OUTPUT_MODE 0x40: out of range, nothing written"
     yield req(seq(), BLOCK_READ, [REG_COUNT - 6, 8]), "block read past the last register"
     yield req(seq(), BLOCK_READ, [0, 0]), "block read of 0 registers: bad length"

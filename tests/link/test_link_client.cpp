@@ -104,8 +104,8 @@ TEST(LinkClient, TypedCommandsOverACleanLine) {
   EXPECT_EQ(client.ping(Bytes{0, 1, 2, 0}), (Bytes{0, 1, 2, 0}));
   client.write_register(rm::kScratch.address, 0xA5);
   EXPECT_EQ(client.read_register(rm::kScratch.address), 0xA5);
-  client.write_block(rm::kTextureMin.address, Bytes{5, 100, 20});
-  EXPECT_EQ(client.read_block(rm::kTextureMin.address, 3), (Bytes{5, 100, 20}));
+  client.write_block(rm::kDispOffset.address, Bytes{5, 100, 20});
+  EXPECT_EQ(client.read_block(rm::kDispOffset.address, 3), (Bytes{5, 100, 20}));
   const std::vector<std::pair<std::uint8_t, std::uint8_t>> set = {{rm::kDispMin.address, 3},
                                                                    {rm::kDispMax.address, 33}};
   client.commit(set);

@@ -123,7 +123,7 @@ TEST(StereoHead, CommittedParametersAndNoisySensors) {
   for (int k = 0; k < 2; ++k) {
     if (k == 1) {
       hls::EngineParams p = settings.params;
-      p.score_min = 120;
+      p.uniqueness = 120;
       head.set_params(p);
     }
     const nav::HeadFrame out = head.process(in);
@@ -133,7 +133,7 @@ TEST(StereoHead, CommittedParametersAndNoisySensors) {
     expect_same(f.disparity,
                 hls::compute_disparity(out.captured.left, out.captured.right, head.params()));
   }
-  EXPECT_EQ(head.params().score_min, 120);
+  EXPECT_EQ(head.params().uniqueness, 120);
 }
 
 TEST(StereoHead, RefusesWhatItCannotRun) {

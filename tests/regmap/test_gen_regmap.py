@@ -697,7 +697,7 @@ class OutputsTest(GeneratorTestCase):
                       md)
         self.assertIn("| `0x02` | `CTRL` | `SOFT_RESET` | `[1]` | w1p | 0 | 0..1 | no |", md)
         self.assertIn("| `0x00` | `ID` | `ID` | `[7:0]` | ro (const) | 83 | — | no |", md)
-        self.assertIn("| `0x0D` | `WINDOW` | `WINDOW` | `[7:0]` | ro | 7 | — | no |", md)
+        self.assertIn("| `0x0D` | `WINDOW` | `WINDOW` | `[7:0]` | ro | 9 | — | no |", md)
         for f in self.fields:
             self.assertTrue(any(f"| `{f['reg']}` | `{f['name']}` |" in row for row in rows),
                             f["stem"])

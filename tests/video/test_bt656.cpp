@@ -29,9 +29,9 @@ FrameHeader random_header(std::mt19937_64& rng, std::uint8_t mode, int width, in
   h.window = window;
   h.params.disp_min = static_cast<std::uint8_t>(rng() % 64);
   h.params.disp_max = static_cast<std::uint8_t>(rng() % 64);
-  h.params.texture_min = static_cast<std::uint8_t>(rng());
-  h.params.score_min = static_cast<std::uint8_t>(rng());
-  h.params.ambiguity_min = static_cast<std::uint8_t>(rng());
+  h.params.disp_offset = static_cast<std::uint8_t>(rng() % 64);
+  h.params.uniqueness = static_cast<std::uint8_t>(rng());
+  h.params.lr_max_diff = static_cast<std::uint8_t>(rng() % 64);
   h.params.reliability_min = static_cast<std::uint8_t>(rng());
   return h;
 }
@@ -149,42 +149,43 @@ TEST(Bt656Format, DocumentedExample) {
   h.mode = kModeDisparity;
   h.width = 352;
   h.height = 288;
-  h.window = 7;
-  h.params = {0, 63, 3, 128, 16, 16};
+  h.window = 9;
+  h.params = hls::EngineParams::defaults();
+  ASSERT_EQ(h.params, (hls::EngineParams{0, 0, 63, 14, 1, 8}));  // the example's values
   hls::DisparityFrame f{Plane<std::uint16_t>(352, 288), Plane<std::uint8_t>(352, 288),
                         Plane<std::uint8_t>(352, 288, hls::kFlagBorder)};
-  // A computed pixel: disparity 23.5 px (376/16), reliability 0xA7, VALID.
-  f.disparity16.at(3, 3) = 376;
-  f.reliability.at(3, 3) = 0xA7;
-  f.flags.at(3, 3) = hls::kFlagValid;
+  // The first computed pixel (the reach of window 9 is 7): 23.5 px (376/16), reliability 0xA7.
+  f.disparity16.at(7, 7) = 376;
+  f.reliability.at(7, 7) = 0xA7;
+  f.flags.at(7, 7) = hls::kFlagValid;
   const Bytes b = encode_frame(h, f);
   ASSERT_EQ(b.size(), frame_bytes(352, 288));
   EXPECT_EQ(b.size(), 4u * (9 + 352 + 288 * 354));
   const Bytes line0_head = {0xFF, 0x00, 0x00, 0xB6,              // EAV, V = 1
                             0x00, 0xFF, 0xFF, 0x53, 0x01, 0x15,  // ADF, DID, SDID, DC
-                            0x11,                                // version 1
+                            0x12,                                // version 2
                             0x44, 0x34, 0x10,                    // frame 0x1234: 0x34, 0x24, 0x00
                             0x15,                                // status 5
                             0x10,                                // mode 0
                             0x70, 0x12,                          // width 352 = 96 + 2 * 128
                             0x30, 0x12,                          // height 288 = 32 + 2 * 128
-                            0x17,                                // window 7
+                            0x19,                                // window 9
                             0x10, 0x4F,                          // disp_min 0, disp_max 63
-                            0x13, 0x10, 0x10, 0x11, 0x20, 0x10, 0x20, 0x10,  // 3, 128, 16, 16
-                            0x5C,                                            // checksum
+                            0x10, 0x10, 0x1E, 0x10, 0x11, 0x10, 0x18, 0x10,  // 0, 14, 1, 8
+                            0x52,                                            // checksum
                             0xFF, 0x00, 0x00, 0xAB,                          // SAV, V = 1
                             0x80, 0x10, 0x80, 0x10};                         // first blanking word
   EXPECT_EQ(Bytes(b.begin(), b.begin() + static_cast<long>(line0_head.size())), line0_head);
-  // Checksum: 1 + 0x34 + 0x24 + 0 + 5 + 0 + 0x60 + 2 + 0x20 + 2 + 7 + 0 + 63 + 3 + 0 + 0 + 1
-  //   + 16 + 0 + 16 + 0 = 332; 332 mod 128 = 76 = 0x4C -> sample 0x5C.
+  // Checksum: 2 + 0x34 + 0x24 + 0 + 5 + 0 + 0x60 + 2 + 0x20 + 2 + 9 + 0 + 63 + 0 + 0 + 14 + 0
+  //   + 1 + 0 + 8 + 0 = 322; 322 mod 128 = 66 = 0x42 -> sample 0x52.
   const std::size_t line1 = 4 * (9 + 352);
   const Bytes line1_head = {0xFF, 0x00, 0x00, 0x9D, 0xFF, 0x00,
                             0x00, 0x80, 0x18, 0x10, 0x10, 0x10};  // EAV, SAV, BORDER pixel
   EXPECT_EQ(Bytes(b.begin() + static_cast<long>(line1), b.begin() + static_cast<long>(line1 + 12)),
             line1_head);
-  // Row 3, column 3: flags 1 -> 0x11; 376 = 47 << 3 | 0 -> 0x3F; {0, 0xA} -> 0x1A; {7, 000} ->
+  // Row 7, column 7: flags 1 -> 0x11; 376 = 47 << 3 | 0 -> 0x3F; {0, 0xA} -> 0x1A; {7, 000} ->
   // 0x48.
-  const std::size_t p = 4 * (9 + 352) + 3 * 4 * 354 + 8 + 3 * 4;
+  const std::size_t p = 4 * (9 + 352) + 7 * 4 * 354 + 8 + 7 * 4;
   EXPECT_EQ(Bytes(b.begin() + static_cast<long>(p), b.begin() + static_cast<long>(p + 4)),
             (Bytes{0x11, 0x3F, 0x1A, 0x48}));
 }
@@ -339,18 +340,19 @@ TEST(Bt656RoundTrip, SpansDecodeAsBytesDo) {
 TEST(Bt656RoundTrip, FullFieldRanges) {
   // Every disparity16, reliability and flags value, and header fields at their extremes.
   FrameHeader h;
-  h.width = 1024;
-  h.height = 7;
+  // Window 5 reaches 5 pixels: columns 5 .. 1028 and rows 5 .. 7 are computed.
+  h.width = 1034;
+  h.height = 13;
   h.window = 5;
   h.frame_number = 0xffff;
   h.status = 0x7f;
-  h.params = {63, 63, 255, 255, 255, 255};
-  hls::DisparityFrame f{Plane<std::uint16_t>(1024, 7), Plane<std::uint8_t>(1024, 7),
-                        Plane<std::uint8_t>(1024, 7)};
+  h.params = {63, 63, 63, 255, 63, 255};
+  hls::DisparityFrame f{Plane<std::uint16_t>(1034, 13), Plane<std::uint8_t>(1034, 13),
+                        Plane<std::uint8_t>(1034, 13)};
   for (int x = 0; x < 1024; ++x) {
-    f.disparity16.at(x, 2) = static_cast<std::uint16_t>(x);
-    f.reliability.at(x, 3) = static_cast<std::uint8_t>(x);
-    f.flags.at(x, 4) = static_cast<std::uint8_t>(x & 0x7f);
+    f.disparity16.at(x + 5, 5) = static_cast<std::uint16_t>(x);
+    f.reliability.at(x + 5, 6) = static_cast<std::uint8_t>(x);
+    f.flags.at(x + 5, 7) = static_cast<std::uint8_t>(x & 0x7f);
   }
   VideoFrame v{h, f, {}};
   Bt656Decoder d;
@@ -581,7 +583,7 @@ TEST_F(Bt656Reasons, DataCount) {
   EXPECT_NE(reason().find("DC"), std::string::npos);
 }
 TEST_F(Bt656Reasons, Version) {
-  set_udw(0, 2);
+  set_udw(0, 1);  // the format before DISP_OFFSET, UNIQUENESS and LR_MAX_DIFF
   EXPECT_NE(reason().find("version"), std::string::npos);
 }
 TEST_F(Bt656Reasons, Geometry) {
@@ -595,6 +597,13 @@ TEST_F(Bt656Reasons, WindowAndMode) {
   bytes_ = encode_frame(good_);
   set_udw(5, 3);
   EXPECT_NE(reason().find("mode"), std::string::npos);
+}
+TEST_F(Bt656Reasons, SixBitParametersOutOfRange) {
+  set_udw(13, 64);  // DISP_OFFSET 64
+  EXPECT_NE(reason().find("DISP_OFFSET = 64"), std::string::npos);
+  bytes_ = encode_frame(good_);
+  set_udw(18, 1);  // LR_MAX_DIFF 128 + v
+  EXPECT_NE(reason().find("LR_MAX_DIFF"), std::string::npos);
 }
 TEST_F(Bt656Reasons, SizeAboveTheLimit) {
   set_udw(6, 100);  // width 100, above the limit 50 (the good frame is 17 wide)

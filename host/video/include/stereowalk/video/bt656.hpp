@@ -79,8 +79,8 @@ struct VideoFrame {
 
 // Whether the engine computes pixel (x, y) of a mode-0 frame (else it is sent as BORDER).
 constexpr bool is_computed_pixel(const FrameHeader& h, int x, int y) {
-  const int r = h.window / 2;
-  return x >= r && x < h.width - r && y >= r && y < h.height - r;
+  const int q = hls::window_reach(h.window);
+  return x >= q && x < h.width - q && y >= q && y < h.height - q;
 }
 
 // The mode-2 frame of this header: disparity16 = (x + 2y + n) mod 1024,
