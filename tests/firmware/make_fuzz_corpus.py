@@ -13,7 +13,7 @@ import tomllib
 
 PING, VERSION, REG_READ, REG_WRITE, BLOCK_READ, BLOCK_WRITE = 0x01, 0x02, 0x10, 0x11, 0x12, 0x13
 CAM_READ, CAM_WRITE, PARAM_COMMIT, STATUS = 0x20, 0x21, 0x30, 0x40
-CTRL, DISP_MIN, DISP_MAX, TEXTURE_MIN, SCORE_MIN, OUTPUT_MODE, SCRATCH, ID = 2, 4, 5, 6, 7, 10, 15, 0
+CTRL, DISP_MIN, DISP_MAX, DISP_OFFSET, UNIQUENESS, OUTPUT_MODE, SCRATCH, ID = 2, 4, 5, 6, 7, 10, 15, 0
 CAM_CTRL, CAM_GAIN, CAM_EXPOSURE = 2, 3, 4
 MAP_WRITE = 0x14
 # The first address past the engine's registers (regmap/stereo_regs.toml, the single source).
@@ -73,14 +73,14 @@ def corpus() -> dict:
     c["nack_map_write_past_the_map"] = bytes([0]) + frame(13, MAP_WRITE, [0xF8, 0x1F] + [7] * 9)
     c["valid_cam_write"] = bytes([0]) + frame(11, CAM_WRITE, [1, CAM_EXPOSURE, 0x40])
     c["valid_param_commit"] = bytes([0x80]) + frame(
-        12, PARAM_COMMIT, [DISP_MIN, 8, DISP_MAX, 48, TEXTURE_MIN, 0, OUTPUT_MODE, 2])
+        12, PARAM_COMMIT, [DISP_MIN, 8, DISP_MAX, 48, DISP_OFFSET, 0, OUTPUT_MODE, 2])
     c["valid_status"] = bytes([0x80]) + frame(13, STATUS)
     c["valid_retry"] = bytes([0]) + frame(14, REG_WRITE, [SCRATCH, 1]) * 2
     c["valid_every_command"] = bytes([0x06]) + b"".join([
         frame(20, PING, b"\x00\xff"), frame(21, VERSION), frame(22, REG_READ, [SCRATCH]),
         frame(23, REG_WRITE, [SCRATCH, 0x5A]), frame(24, BLOCK_READ, [4, 7]),
         frame(25, BLOCK_WRITE, [SCRATCH, 7]), frame(26, CAM_READ, [0, CAM_CTRL]),
-        frame(27, CAM_WRITE, [0, CAM_GAIN, 32]), frame(28, PARAM_COMMIT, [SCORE_MIN, 90]),
+        frame(27, CAM_WRITE, [0, CAM_GAIN, 32]), frame(28, PARAM_COMMIT, [UNIQUENESS, 90]),
         frame(29, STATUS)])
     # Timing: a sensor's soft reset, then reads while it restarts (1 ms per poll).
     c["timing_cam_reset"] = bytes([0x04]) + frame(30, CAM_WRITE, [0, CAM_CTRL, 0x83]) + b"".join(
@@ -94,7 +94,7 @@ def corpus() -> dict:
         46, PING, bytes(33))
     c["nack_bad_address"] = bytes([0]) + frame(47, REG_READ, [REG_COUNT]) + frame(48, CAM_READ, [2, 0])
     c["nack_commit_not_a_parameter"] = bytes([0]) + frame(52, PARAM_COMMIT, [SCRATCH, 1]) + frame(
-        53, PARAM_COMMIT, [SCORE_MIN, 1, ID, 0x53])
+        53, PARAM_COMMIT, [UNIQUENESS, 1, ID, 0x53])
     c["nack_unknown_command"] = bytes([0]) + frame(49, 0x55, [1, 2, 3])
     c["nack_bad_crc"] = bytes([0]) + cobs(packet(50, REG_WRITE, [SCRATCH, 2])[:-1] + b"\x00") + b"\x00"
     c["nack_short"] = bytes([0]) + cobs(bytes([51, REG_WRITE])) + b"\x00"
