@@ -4,8 +4,8 @@ include(GoogleTest)
 add_library(stereowalk_test_warnings INTERFACE)
 target_compile_options(stereowalk_test_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 
-# Float reference of the engine's algorithm (double precision), used by the model's tests.
-add_library(stereowalk_reference STATIC reference/float_stereo.cpp)
+# An independent implementation of the engine's specification, the model's second twin.
+add_library(stereowalk_reference STATIC reference/census_reference.cpp)
 target_include_directories(stereowalk_reference PUBLIC reference)
 target_link_libraries(stereowalk_reference PUBLIC stereowalk_hls PRIVATE stereowalk_warnings)
 
