@@ -1,14 +1,19 @@
 // `stereowalk evaluate --dataset` on both real data sets in tests/data (slow: every scene through
-// the engine, StereoBM and StereoSGBM). Prints the table; checks what must hold whatever the
-// engine's accuracy: every scene there, densities in (0, 1], the oracle's sparsification area at
-// most the engine's, and every number equal to eval::evaluate_disparity on the files it wrote.
+// the engine, StereoBM and StereoSGBM), with the register defaults. Checks that every number in
+// evaluate.json is eval::evaluate_disparity on the files it wrote, then the engine's goals against
+// StereoBM: on every scene bad-1 no higher at a density at most 0.02 lower, and a lower bad-1 at
+// StereoBM's density; over the 16 scenes pooled, bad-1 at most 0.75 times StereoBM's at no lower
+// density. Prints the table.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -49,7 +54,44 @@ void check_metrics(const nlohmann::json& j, const eval::DisparityMetrics& m,
   EXPECT_LE(m.density, 1.0) << what;
 }
 
-void evaluate_set(const std::string& set) {
+// The goals' inputs of one scene, read from evaluate.json.
+struct SceneFigures {
+  std::string name;
+  double bad1 = 0, density = 0, bm_bad1 = 0, bm_density = 0, bad1_at_bm_density = 0;
+  long scored = 0, estimated = 0, bm_scored = 0, bm_estimated = 0;
+};
+
+SceneFigures figures(const std::string& set, const nlohmann::json& s) {
+  const auto& e = s["engine"];
+  const auto& bm = s["opencv_stereobm"];
+  return {set + "/" + s["name"].get<std::string>(), e["bad1"].get<double>(),
+          e["density"].get<double>(), bm["bad1"].get<double>(), bm["density"].get<double>(),
+          e["at_stereobm_density"]["bad1"].get<double>(), e["scored"].get<long>(),
+          e["estimated"].get<long>(), bm["scored"].get<long>(), bm["estimated"].get<long>()};
+}
+
+void print_table(const std::vector<SceneFigures>& rows) {
+  std::printf("%-32s %8s %8s | %8s %8s | %s\n", "scene", "bad-1", "density", "BM bad-1",
+              "BM dens.", "bad-1 at BM density");
+  for (const SceneFigures& r : rows)
+    std::printf("%-32s %7.2f%% %7.1f%% | %7.2f%% %7.1f%% | %7.2f%%\n", r.name.c_str(),
+                100 * r.bad1, 100 * r.density, 100 * r.bm_bad1, 100 * r.bm_density,
+                100 * r.bad1_at_bm_density);
+}
+
+// Per scene: bad-1 <= StereoBM's at a density >= StereoBM's - 0.02, and bad-1 at StereoBM's
+// density < StereoBM's bad-1.
+void expect_scene_goals(const SceneFigures& r) {
+  EXPECT_LE(r.bad1, r.bm_bad1) << r.name << ": bad-1 above StereoBM's";
+  EXPECT_GE(r.density, r.bm_density - 0.02)
+      << r.name << ": density more than 0.02 below StereoBM's";
+  EXPECT_LT(r.bad1_at_bm_density, r.bm_bad1) << r.name << ": at StereoBM's density";
+}
+
+// `evaluate --dataset` on one set, every number checked against the files it wrote; the scenes'
+// figures.
+std::vector<SceneFigures> evaluate_set(const std::string& set) {
+  std::vector<SceneFigures> rows;
   const fs::path data = fs::path(STEREOWALK_TEST_DATA) / set;
   const fs::path out = fs::temp_directory_path() / ("stereowalk_evaluate_" + set);
   fs::remove_all(out);
@@ -57,7 +99,8 @@ void evaluate_set(const std::string& set) {
       std::string(STEREOWALK_BIN) + " evaluate --dataset " + data.string() + " --out " +
       out.string());
   std::cout << r.out;
-  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.status, 0) << r.out;
+  if (r.status != 0) return rows;
   std::ifstream in(out / "evaluate.json");
   const nlohmann::json j = nlohmann::json::parse(in);
 
@@ -67,7 +110,7 @@ void evaluate_set(const std::string& set) {
   std::sort(folders.begin(), folders.end());
   std::vector<std::string> names;
   for (const auto& s : j["scenes"]) names.push_back(s["name"]);
-  ASSERT_EQ(names, folders) << "every scene, sorted by name";
+  EXPECT_EQ(names, folders) << "every scene, sorted by name";
 
   const float max_truth = static_cast<float>(
       stereowalk::cli::searched_range(stereowalk::hls::EngineParams::defaults()).max);
@@ -103,6 +146,7 @@ void evaluate_set(const std::string& set) {
     EXPECT_GE(at_bm, 0.0) << name;
     EXPECT_LE(at_bm, 1.0) << name;
     EXPECT_TRUE(fs::exists(out / name / "engine.png")) << name;
+    rows.push_back(figures(set, s));
   }
   for (int m = 0; m < 3; ++m)
     check_metrics(j["total"][methods[m]], eval::pool(per_method[m]),
@@ -113,10 +157,51 @@ void evaluate_set(const std::string& set) {
     EXPECT_LE(sp["oracle"][i].get<double>(), sp["curve"][i].get<double>() + 1e-12);
   EXPECT_TRUE(fs::exists(out / "sparsification.png"));
   fs::remove_all(out);
+  return rows;
 }
 
-TEST(EvaluateDataset, Middlebury2001And2003) { evaluate_set("middlebury"); }
+void expect_set_goals(const std::string& set, std::size_t scenes) {
+  const std::vector<SceneFigures> rows = evaluate_set(set);
+  print_table(rows);
+  EXPECT_EQ(rows.size(), scenes);
+  for (const SceneFigures& r : rows) expect_scene_goals(r);
+}
 
-TEST(EvaluateDataset, Middlebury2005And2006) { evaluate_set("middlebury-2005-2006"); }
+TEST(EvaluateDataset, Middlebury2001And2003EverySceneBeatsStereoBM) {
+  expect_set_goals("middlebury", 4);
+}
+
+TEST(EvaluateDataset, Middlebury2005And2006EverySceneBeatsStereoBM) {
+  expect_set_goals("middlebury-2005-2006", 12);
+}
+
+TEST(EvaluateDataset, SixteenScenesPooledHaveAtMost75PercentOfStereoBMsBadPixels) {
+  // Pooled over the 16 scenes from the per-scene counts (bad-1 pixels = bad1 * estimated), not a
+  // mean of ratios and not the command's per-set totals: every scored pixel weighs the same.
+  std::vector<SceneFigures> rows = evaluate_set("middlebury");
+  const std::vector<SceneFigures> more = evaluate_set("middlebury-2005-2006");
+  rows.insert(rows.end(), more.begin(), more.end());
+  ASSERT_EQ(rows.size(), 16u);
+  long scored = 0, estimated = 0, bad = 0, bm_scored = 0, bm_estimated = 0, bm_bad = 0;
+  for (const SceneFigures& r : rows) {
+    scored += r.scored;
+    estimated += r.estimated;
+    bad += std::lround(r.bad1 * static_cast<double>(r.estimated));
+    bm_scored += r.bm_scored;
+    bm_estimated += r.bm_estimated;
+    bm_bad += std::lround(r.bm_bad1 * static_cast<double>(r.bm_estimated));
+  }
+  const double bad1 = static_cast<double>(bad) / static_cast<double>(estimated);
+  const double density = static_cast<double>(estimated) / static_cast<double>(scored);
+  const double bm_bad1 = static_cast<double>(bm_bad) / static_cast<double>(bm_estimated);
+  const double bm_density = static_cast<double>(bm_estimated) / static_cast<double>(bm_scored);
+  print_table(rows);
+  std::printf("%-32s %7.2f%% %7.1f%% | %7.2f%% %7.1f%% | bad-1 ratio %.3f (goal <= 0.75)\n",
+              "POOLED (16 scenes)", 100 * bad1, 100 * density, 100 * bm_bad1, 100 * bm_density,
+              bad1 / bm_bad1);
+  EXPECT_EQ(scored, bm_scored);  // the same pixels are scored for both
+  EXPECT_LE(bad1, 0.75 * bm_bad1);
+  EXPECT_GE(density, bm_density);
+}
 
 }  // namespace
