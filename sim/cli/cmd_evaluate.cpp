@@ -35,10 +35,6 @@ struct EvaluateOptions {
   bool json = false;
 };
 
-// The data set mode's baselines: OpenCV's matchers at their defaults but for these two, from the
-// engine's first disparity on.
-constexpr int kBaselineDisparities = 64;
-constexpr int kBaselineBlock = 7;
 
 nlohmann::json metrics_json(const eval::DisparityMetrics& m) {
   return {{"bad1", m.bad1},         {"bad2", m.bad2},         {"density", m.density},
@@ -61,7 +57,7 @@ void run_single_pair(const EvaluateOptions& o, const EngineConfig& config) {
 
   const hls::EngineParams& p = config.params;
   const SearchedRange range = searched_range(p);
-  const eval::BaselineOptions bo{range.min, range.max - range.min + 1, config.window};
+  const eval::BaselineOptions bo{range.min, kBaselineDisparities, kBaselineBlock};
   const auto model = hls::compute_disparity(left, right, p, config.window);
   const std::pair<const char*, Plane<float>> methods[] = {
       {"model", hls::disparity_to_float(model)},

@@ -132,10 +132,10 @@ void run_match(const MatchOptions& o) {
   const Plane<std::uint8_t>& seen = rect ? rect_left : left;
   std::optional<double> stereobm_ms;
   if (o.repeat > 1) {
-    // OpenCV's StereoBM on the same images and range, same window, same number of runs.
+    // OpenCV's StereoBM on the same images from the same first disparity, same number of runs.
     const SearchedRange range = searched_range(config.params);
     eval::StereoBmRunner bm(left.width(), left.height(),
-                            {range.min, range.max - range.min + 1, config.window});
+                            {range.min, kBaselineDisparities, kBaselineBlock});
     stereobm_ms = median_ms(o.repeat, [&] { bm.compute(left, right); });
   }
 

@@ -7,13 +7,19 @@
 
 namespace stereowalk::cli {
 
+// What the engine is compared with (evaluate, match --repeat): OpenCV's matchers at their
+// defaults but for these two, from the engine's first disparity on (block 7 whatever the
+// engine's window).
+inline constexpr int kBaselineDisparities = 64;
+inline constexpr int kBaselineBlock = 7;
+
 struct EngineConfig {
   hls::EngineParams params = hls::EngineParams::defaults();
   int window = hls::kDefaultWindow;
 };
 
-// {"disp_offset": 0, "disp_min": 0, "disp_max": 63, "uniqueness": 26, "lr_max_diff": 1,
-//  "reliability_min": 8, "window": 9}: any subset; keys are the register names of
+// {"disp_offset": 0, "disp_min": 0, "disp_max": 63, "uniqueness": 22, "lr_max_diff": 2,
+//  "reliability_min": 0, "window": 9}: any subset; keys are the register names of
 // regmap/stereo_regs.toml in lower case (hls::kEngineParamFields). Throws InputError naming the file, key and problem.
 EngineConfig load_engine_config(const std::filesystem::path& path);
 

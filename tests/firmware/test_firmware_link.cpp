@@ -493,8 +493,9 @@ TEST_F(FirmwareLink, ParamCommitWritesUnderHoldAndAnswersFrameCount) {
 
   board.fpga.write(STEREO_REG_CTRL, STEREO_CTRL_ENABLE_MASK);
   ASSERT_TRUE(board.fpga.frame_start());
-  // LR_MAX_DIFF keeps its reset value 1.
-  EXPECT_EQ(board.fpga.active_params(), (hls::EngineParams{9, 8, 40, 0, 1, 77}));
+  // LR_MAX_DIFF keeps its reset value.
+  EXPECT_EQ(board.fpga.active_params(),
+            (hls::EngineParams{9, 8, 40, 0, static_cast<std::uint8_t>(rm::kLrMaxDiff.reset), 77}));
   EXPECT_EQ(board.fpga.active_mode(), 1);
 }
 

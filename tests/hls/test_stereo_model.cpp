@@ -412,7 +412,7 @@ TEST(StereoModel, RejectsBadInputWithReason) {
   q.disp_min = 31;
   const int fits = 2 * window_reach(9) + 3 + 61;
   fails_with(q, Plane<std::uint8_t>(fits - 1, 20), Plane<std::uint8_t>(fits - 1, 20), 9,
-             "DISP_OFFSET + DISP_MIN = 61 do not fit");
+             "DISP_OFFSET + DISP_MIN = 61 does not fit");
   const DisparityFrame f =
       compute_disparity(Plane<std::uint8_t>(fits, 20), Plane<std::uint8_t>(fits, 20), q, 9, 1);
   long computed = 0;

@@ -47,10 +47,12 @@ Eigen::Isometry3d slip(double yaw, const Eigen::Vector2d& shift, const Eigen::Ve
 
 // Twelve random scenes; the camera steps 5 cm forward and turns with the head's pan between the
 // views (as on a walk), and the robot slips by up to 0.8 degree and 4 mm about its landed foot.
-// Every accepted registration finds the turn within 0.25 degree and their RMS is within 0.13
-// degree (a quarter of the slip's own sigma, 0.5 degree; what limits it is where the engine's
-// block matching puts a depth edge: 0.13 degree is 0.45 px at fx = 200), and at least two thirds
-// of the scenes are accepted (the rest see too few depth edges).
+// Every accepted registration finds the turn within 0.45 degree and their RMS is within 0.2
+// degree (under half the slip's own sigma, 0.5 degree), and at least two thirds of the scenes are
+// accepted (the rest see too few depth edges). What limits it is where the engine puts a depth
+// edge: the census engine's 9x9 window of 7x7 codes reaches 7 px and fattens the foreground more
+// than the 7x7 correlation window before it (seed 20261220: RMS 0.184 degree, worst 0.42; with
+// correlation 0.10 and 0.25); 0.2 degree is 0.7 px at fx = 200.
 TEST(ViewRegistration, FindsTheSlipOfAStepInRandomScenes) {
   const std::uint64_t seed = stereowalk::test::test_seed(20261220);
   std::mt19937_64 rng(seed);
@@ -83,14 +85,14 @@ TEST(ViewRegistration, FindsTheSlipOfAStepInRandomScenes) {
     if (!r.accepted) continue;
     ++accepted;
     sum_sq += error * error;
-    EXPECT_LT(std::abs(error), 0.25 * kDeg) << "scene " << i << ", seed " << seed;
+    EXPECT_LT(std::abs(error), 0.45 * kDeg) << "scene " << i << ", seed " << seed;
   }
   std::printf("seed %llu: %d of %d accepted, RMS %.3f deg\n",
               static_cast<unsigned long long>(seed), accepted, kScenes,
               accepted ? std::sqrt(sum_sq / accepted) / kDeg : 0.0);
   EXPECT_GE(accepted, 2 * kScenes / 3) << "seed " << seed;
   if (accepted > 0) {
-    EXPECT_LT(std::sqrt(sum_sq / accepted), 0.13 * kDeg) << "seed " << seed;
+    EXPECT_LT(std::sqrt(sum_sq / accepted), 0.2 * kDeg) << "seed " << seed;
   }
 }
 

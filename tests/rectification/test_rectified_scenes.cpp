@@ -105,14 +105,15 @@ TEST_F(RealCameraChain, CornersShareTheirRowThroughTheEnginesRectifier) {
 }
 
 // Random scenes seen by ideal cameras, and by the real ones raw and rectified through the
-// calibrated grid (truth: the rectified virtual camera's, scene::render_rectified_truth): the
-// rectified bad-1 (non-occluded pixels off by more than 1 px) is within 10% of the ideal
-// cameras'; raw, nearly every pixel is wrong. Rendered at 8x8 samples a pixel: at 4x4 the
-// renderer's aliasing of fine textures, which differs between the raw cameras' distorted
-// sampling grids and the ideal one, costs about 0.8 points of bad-1 by itself. The sub-pixel
-// RMS is worse after any resampling (bilinear, or bicubic: measured the same): a uniform
-// half-pixel shift of the ideal images alone takes it from 0.12 to 0.15 px; it is bounded here,
-// not held to 10%.
+// calibrated grid (truth: the rectified virtual camera's, scene::render_rectified_truth); raw,
+// nearly every pixel is wrong. Rendered at 8x8 samples a pixel: at 4x4 the renderer's aliasing of
+// fine textures, which differs between the raw cameras' distorted sampling grids and the ideal
+// one, costs about 0.8 points of bad-1 by itself. Any bilinear resampling blurs, and census codes
+// of the renderer's fine, low-contrast textures change under blur where correlation did not: the
+// ideal images resampled half a pixel (the same blur, no change of geometry) already go from
+// 2.70% to 3.76% bad-1, and the rectified real cameras reach 5.06%. So the rectified pairs are
+// held to 1.4 times the resampled ideal ones and to twice the ideal ones (the correlation engine
+// before census came within 10% of the ideal cameras; the sub-pixel RMS is bounded as before).
 TEST_F(RealCameraChain, DisparityAccuracyComesBackToTheIdealCameras) {
   const hls::EngineParams params = hls::EngineParams::defaults();
   struct Sum {
@@ -128,7 +129,15 @@ TEST_F(RealCameraChain, DisparityAccuracyComesBackToTheIdealCameras) {
     }
     double bad1() const { return double(bad) / double(estimated); }
     double rms() const { return std::sqrt(sq / double(subpixel)); }
-  } ideal, raw, rect;
+  } ideal, blurred, raw, rect;
+  // The ideal images resampled half a pixel down and right: the blur any bilinear resampling
+  // adds, without a change of geometry (the truth moves by nothing: both cameras shift alike).
+  auto half_pixel = [](int w, int h) {
+    hls::RectifyGrid g = hls::RectifyGrid::identity(w, h);
+    for (auto& v : g.source_x) v = static_cast<std::int16_t>(v + hls::kRectCoordOne / 2);
+    for (auto& v : g.source_y) v = static_cast<std::int16_t>(v + hls::kRectCoordOne / 2);
+    return g;
+  };
   scene::SensorModel fine;
   fine.supersample = 8;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
@@ -139,6 +148,11 @@ TEST_F(RealCameraChain, DisparityAccuracyComesBackToTheIdealCameras) {
     ideal.add(eval::evaluate_disparity(
         hls::disparity_to_float(hls::compute_disparity(a.left, a.right, params)), a.gt_disparity,
         a.nonocc));
+    const hls::RectifyGrid shift = half_pixel(a.left.width(), a.left.height());
+    blurred.add(eval::evaluate_disparity(
+        hls::disparity_to_float(hls::compute_disparity(hls::rectify(a.left, shift),
+                                                       hls::rectify(a.right, shift), params)),
+        a.gt_disparity, a.nonocc));
     const scene::RenderedPair b = scene::render(world, rig_, fine, seed, 2);
     const scene::RectifiedTruth truth = scene::render_rectified_truth(world, rig_, calibrated_, 2);
     raw.add(eval::evaluate_disparity(
@@ -150,11 +164,13 @@ TEST_F(RealCameraChain, DisparityAccuracyComesBackToTheIdealCameras) {
                                                        params)),
         truth.disparity, truth.nonocc));
   }
-  std::printf("bad-1 / sub-pixel RMS over 4 scenes: ideal %.2f%% / %.3f px, real raw %.2f%% / "
-              "%.3f px, real rectified %.2f%% / %.3f px\n",
-              100 * ideal.bad1(), ideal.rms(), 100 * raw.bad1(), raw.rms(), 100 * rect.bad1(),
-              rect.rms());
-  EXPECT_LE(rect.bad1(), 1.1 * ideal.bad1());
+  std::printf("bad-1 / sub-pixel RMS over 4 scenes: ideal %.2f%% / %.3f px, ideal half-pixel "
+              "resampled %.2f%% / %.3f px, real raw %.2f%% / %.3f px, real rectified %.2f%% / "
+              "%.3f px\n",
+              100 * ideal.bad1(), ideal.rms(), 100 * blurred.bad1(), blurred.rms(),
+              100 * raw.bad1(), raw.rms(), 100 * rect.bad1(), rect.rms());
+  EXPECT_LE(rect.bad1(), 1.4 * blurred.bad1());
+  EXPECT_LE(rect.bad1(), 2.0 * ideal.bad1());
   EXPECT_LE(rect.rms(), 1.7 * ideal.rms());
   EXPECT_GT(raw.bad1(), 0.5);
 }

@@ -151,7 +151,7 @@ TEST(Bt656Format, DocumentedExample) {
   h.height = 288;
   h.window = 9;
   h.params = hls::EngineParams::defaults();
-  ASSERT_EQ(h.params, (hls::EngineParams{0, 0, 63, 14, 1, 8}));  // the example's values
+  ASSERT_EQ(h.params, (hls::EngineParams{0, 0, 63, 22, 2, 0}));  // the example's values
   hls::DisparityFrame f{Plane<std::uint16_t>(352, 288), Plane<std::uint8_t>(352, 288),
                         Plane<std::uint8_t>(352, 288, hls::kFlagBorder)};
   // The first computed pixel (the reach of window 9 is 7): 23.5 px (376/16), reliability 0xA7.
@@ -171,13 +171,13 @@ TEST(Bt656Format, DocumentedExample) {
                             0x30, 0x12,                          // height 288 = 32 + 2 * 128
                             0x19,                                // window 9
                             0x10, 0x4F,                          // disp_min 0, disp_max 63
-                            0x10, 0x10, 0x1E, 0x10, 0x11, 0x10, 0x18, 0x10,  // 0, 14, 1, 8
-                            0x52,                                            // checksum
+                            0x10, 0x10, 0x26, 0x10, 0x12, 0x10, 0x10, 0x10,  // 0, 22, 2, 0
+                            0x53,                                            // checksum
                             0xFF, 0x00, 0x00, 0xAB,                          // SAV, V = 1
                             0x80, 0x10, 0x80, 0x10};                         // first blanking word
   EXPECT_EQ(Bytes(b.begin(), b.begin() + static_cast<long>(line0_head.size())), line0_head);
-  // Checksum: 2 + 0x34 + 0x24 + 0 + 5 + 0 + 0x60 + 2 + 0x20 + 2 + 9 + 0 + 63 + 0 + 0 + 14 + 0
-  //   + 1 + 0 + 8 + 0 = 322; 322 mod 128 = 66 = 0x42 -> sample 0x52.
+  // Checksum: 2 + 0x34 + 0x24 + 0 + 5 + 0 + 0x60 + 2 + 0x20 + 2 + 9 + 0 + 63 + 0 + 0 + 22 + 0
+  //   + 2 + 0 + 0 + 0 = 323; 323 mod 128 = 67 = 0x43 -> sample 0x53.
   const std::size_t line1 = 4 * (9 + 352);
   const Bytes line1_head = {0xFF, 0x00, 0x00, 0x9D, 0xFF, 0x00,
                             0x00, 0x80, 0x18, 0x10, 0x10, 0x10};  // EAV, SAV, BORDER pixel
