@@ -41,17 +41,25 @@ BENCHMARK(BM_Model)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime(
 void BM_OpenCvStereoBM(benchmark::State& state) {
   const auto& f = frame();
   stereowalk::eval::StereoBmRunner bm(f.left.width(), f.left.height(),
-                                      {0, 64, stereowalk::hls::kDefaultWindow});
+                                      {0, 64, 7});  // block 7: what the engine is compared with
   for (auto _ : state) bm.compute(f.left, f.right);
   state.SetItemsProcessed(state.iterations() * f.left.width() * f.left.height() * 64);
 }
 BENCHMARK(BM_OpenCvStereoBM)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The golden twin sums every window from scratch (81 Hamming distances of two freshly computed
+// census codes per pixel and level): on a 96x48 crop, or it would take minutes.
 void BM_ModelDirect(benchmark::State& state) {
   const auto& f = frame();
+  stereowalk::Plane<std::uint8_t> left(96, 48), right(96, 48);
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 96; ++x) {
+      left.at(x, y) = f.left.at(x + 128, y + 120);
+      right.at(x, y) = f.right.at(x + 128, y + 120);
+    }
   const auto params = stereowalk::hls::EngineParams::defaults();
   for (auto _ : state) {
-    auto out = stereowalk::hls::compute_disparity_direct(f.left, f.right, params);
+    auto out = stereowalk::hls::compute_disparity_direct(left, right, params);
     benchmark::DoNotOptimize(out);
   }
 }

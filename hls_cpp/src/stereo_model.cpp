@@ -111,23 +111,30 @@ void store(DisparityFrame& frame, int x, int y, const PixelOut& p) {
   frame.flags.at(x, y) = p.flags;
 }
 
-// Rows [first, last) of `image`'s census codes into `out` (threads split the rows): census_code,
-// one neighbour at a time along the whole row so that the comparisons vectorize.
-void census_rows(const Plane<std::uint8_t>& image, int first, int last, Plane<CensusCode>& out) {
+// The census codes of image row y (census_code); 0 where the 7x7 window leaves the image. Eight
+// neighbours at a time make one byte of every code along the whole row, so the comparisons run
+// on bytes and vectorize 64 wide.
+void census_row(const Plane<std::uint8_t>& image, int y, CensusCode* __restrict code) {
   constexpr int r = kCensusRadius;
-  const int x_end = image.width() - r;
-  for (int y = std::max(first, r); y < std::min(last, image.height() - r); ++y) {
-    CensusCode* __restrict code = out.row(y);
-    const std::uint8_t* __restrict centre = image.row(y);
-    int k = 0;
-    for (int dy = -r; dy <= r; ++dy)
-      for (int dx = -r; dx <= r; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const std::uint8_t* __restrict neighbour = image.row(y + dy) + dx;
-        for (int x = r; x < x_end; ++x)
-          code[x] |= CensusCode{neighbour[x] > centre[x]} << k;
-        ++k;
-      }
+  const int width = image.width();
+  std::fill(code, code + width, CensusCode{0});
+  if (y < r || y >= image.height() - r) return;
+  const int x_end = width - r;
+  const std::uint8_t* __restrict centre = image.row(y);
+  std::array<const std::uint8_t*, kCensusBits> neighbour{};
+  int k = 0;
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx)
+      if (dx != 0 || dy != 0) neighbour[static_cast<std::size_t>(k++)] = image.row(y + dy) + dx;
+  std::vector<std::uint8_t> byte(static_cast<std::size_t>(width));
+  std::uint8_t* __restrict b = byte.data();
+  for (int group = 0; group < kCensusBits / 8; ++group) {
+    std::fill(b, b + width, std::uint8_t{0});
+    for (int j = 0; j < 8; ++j) {
+      const std::uint8_t* __restrict n = neighbour[static_cast<std::size_t>(8 * group + j)];
+      for (int x = r; x < x_end; ++x) b[x] = static_cast<std::uint8_t>(b[x] | (n[x] > centre[x]) << j);
+    }
+    for (int x = r; x < x_end; ++x) code[x] |= CensusCode{b[x]} << (8 * group);
   }
 }
 
@@ -144,7 +151,7 @@ void parallel_rows(int rows, int threads, Work work) {
 // Computes the output rows [row_begin, row_end) of a frame. The structure is the hardware's:
 // per disparity unit a column sum of Hamming costs over the window's rows, updated recursively as
 // the window moves down one row (the entering row's costs added, the leaving row's, kept in a
-// ring of Win rows, subtracted), a box sum along the row, then the minima. Every array is
+// ring of Win rows of costs, subtracted), a box sum along the row, then the minima. Every array is
 // [unit][column], so each stage is a loop along the row that vectorizes; the minima carry
 // (cost << 6 | unit), whose minimum is the smallest cost at the smallest unit.
 template <int Win>
@@ -155,15 +162,18 @@ class RowBand {
   static constexpr int kUnitBits = 6;
   static_assert(kMaxDisparities == 1 << kUnitBits);
 
-  RowBand(const Plane<CensusCode>& census_l, const Plane<CensusCode>& census_r,
+  RowBand(const Plane<std::uint8_t>& left, const Plane<std::uint8_t>& right,
           const EngineParams& params)
-      : cl_(census_l), cr_(census_r), params_(params), width_(census_l.width()),
+      : left_(left), right_(right), params_(params), width_(left.width()),
         lo_(params.first_disparity()), hi_(params.last_disparity()), units_(hi_ - lo_ + 1) {
     const auto cells = static_cast<std::size_t>(width_) * static_cast<std::size_t>(units_);
     col_.assign(cells, 0);
     cost_.assign(cells, 0);
-    for (auto& ring_row : ring_) ring_row.assign(cells, 0);
+    for (auto* ring : {&census_l_, &census_r_})
+      ring->assign(static_cast<std::size_t>(width_) * kRingRows, 0);
     entering_.assign(cells, 0);
+    hamming_ring_.assign(cells * Win, 0);
+    three_.assign(static_cast<std::size_t>(width_), 0);
     for (auto* v : {&best_, &second_, &right_best_}) v->assign(static_cast<std::size_t>(width_), 0);
   }
 
@@ -175,6 +185,18 @@ class RowBand {
   }
 
  private:
+  static constexpr int kRingRows = Win + 1;
+
+  // Census row yy of both cameras into its ring slot (the ring holds rows yy - Win .. yy).
+  void census_into_ring(int yy) {
+    const std::size_t slot = static_cast<std::size_t>(yy % kRingRows) * static_cast<std::size_t>(width_);
+    census_row(left_, yy, census_l_.data() + slot);
+    census_row(right_, yy, census_r_.data() + slot);
+  }
+  const CensusCode* ring_row(const std::vector<CensusCode>& ring, int yy) const {
+    return ring.data() + static_cast<std::size_t>(yy % kRingRows) * static_cast<std::size_t>(width_);
+  }
+
   std::size_t at(int unit, int x) const {
     return static_cast<std::size_t>(unit) * static_cast<std::size_t>(width_) +
            static_cast<std::size_t>(x);
@@ -183,29 +205,37 @@ class RowBand {
   // Hamming costs of census row yy per unit and column (0 where x - d is left of the image;
   // the columns whose right code lies in the census border are never summed into a cost).
   void hamming_row(int yy, std::uint8_t* h) const {
-    const CensusCode* __restrict l = cl_.row(yy);
-    const CensusCode* __restrict r = cr_.row(yy);
+    const CensusCode* __restrict l = ring_row(census_l_, yy);
+    const CensusCode* __restrict r = ring_row(census_r_, yy);
+    const int width = width_, lo = lo_;
     for (int u = 0; u < units_; ++u) {
-      const int d = std::min(lo_ + u, width_);
+      const int d = std::min(lo + u, width);
       std::uint8_t* __restrict hu = h + at(u, 0);
       std::fill(hu, hu + d, std::uint8_t{0});
-      for (int x = d; x < width_; ++x) hu[x] = static_cast<std::uint8_t>(hamming(l[x], r[x - d]));
+      for (int x = d; x < width; ++x) hu[x] = static_cast<std::uint8_t>(hamming(l[x], r[x - d]));
     }
+  }
+
+  std::uint8_t* hamming_slot(int yy) {
+    return hamming_ring_.data() + static_cast<std::size_t>(yy % Win) * col_.size();
   }
 
   void init_columns(int y) {
     std::fill(col_.begin(), col_.end(), std::uint16_t{0});
     for (int j = y - kA; j <= y + kA; ++j) {
-      std::uint8_t* h = ring_[static_cast<std::size_t>(j % Win)].data();
+      census_into_ring(j);
+      std::uint8_t* h = hamming_slot(j);
       hamming_row(j, h);
       for (std::size_t i = 0; i < col_.size(); ++i) col_[i] = static_cast<std::uint16_t>(col_[i] + h[i]);
     }
   }
 
-  // The window moves down one row: census row y + a enters, y - a - 1 leaves (same ring slot).
+  // The window moves down one row: census row y + a enters, y - a - 1 leaves; the leaving row's
+  // costs are in the ring of Win rows of costs, in the slot the entering row takes.
   void advance_columns(int y) {
-    std::uint8_t* __restrict ring = ring_[static_cast<std::size_t>((y + kA) % Win)].data();
+    census_into_ring(y + kA);
     std::uint8_t* __restrict in = entering_.data();
+    std::uint8_t* __restrict ring = hamming_slot(y + kA);
     hamming_row(y + kA, in);
     std::uint16_t* __restrict c = col_.data();
     for (std::size_t i = 0; i < col_.size(); ++i) {
@@ -221,10 +251,23 @@ class RowBand {
     for (int u = 0; u < units_; ++u) {
       const std::uint16_t* __restrict col = col_.data() + at(u, 0);
       std::uint16_t* __restrict cost = cost_.data() + at(u, 0);
-      for (int x = first_x(u); x < x_end; ++x) {
-        std::uint32_t sum = 0;
-        for (int i = -kA; i <= kA; ++i) sum += col[x + i];
-        cost[x] = static_cast<std::uint16_t>(sum);
+      const int x_first = first_x(u);
+      if constexpr (Win % 3 == 0) {
+        // Sums of three columns, then of Win / 3 of those: half the additions.
+        std::uint16_t* __restrict three = three_.data();
+        for (int x = x_first - kA + 1; x < x_end + kA - 1; ++x)
+          three[x] = static_cast<std::uint16_t>(col[x - 1] + col[x] + col[x + 1]);
+        for (int x = x_first; x < x_end; ++x) {
+          std::uint32_t sum = 0;
+          for (int i = -kA + 1; i <= kA - 1; i += 3) sum += three[x + i];
+          cost[x] = static_cast<std::uint16_t>(sum);
+        }
+      } else {
+        for (int x = x_first; x < x_end; ++x) {
+          std::uint32_t sum = 0;
+          for (int i = -kA; i <= kA; ++i) sum += col[x + i];
+          cost[x] = static_cast<std::uint16_t>(sum);
+        }
       }
     }
     std::uint32_t* __restrict best = best_.data();
@@ -233,18 +276,23 @@ class RowBand {
     std::fill(best_.begin(), best_.end(), ~0u);
     std::fill(second_.begin(), second_.end(), kCostNone);
     std::fill(right_best_.begin(), right_best_.end(), ~0u);
+    const int lo = lo_;  // locals: the stores below must not make the compiler reload members
     for (int u = 0; u < units_; ++u) {
       const std::uint16_t* __restrict cost = cost_.data() + at(u, 0);
-      for (int x = first_x(u); x < x_end; ++x)
-        best[x] = std::min(best[x], std::uint32_t{cost[x]} << kUnitBits | std::uint32_t(u));
+      const std::uint32_t unit = static_cast<std::uint32_t>(u);
+      const int x_first = first_x(u);
+      for (int x = x_first; x < x_end; ++x)
+        best[x] = std::min(best[x], std::uint32_t{cost[x]} << kUnitBits | unit);
       // The right view: right pixel xr meets unit u at left pixel xr + lo + u.
-      const std::uint16_t* __restrict diagonal = cost + lo_ + u;
-      for (int xr = kQ; xr < x_end - lo_ - u; ++xr)
-        right_best[xr] = std::min(right_best[xr], std::uint32_t{diagonal[xr]} << kUnitBits | std::uint32_t(u));
+      const std::uint16_t* __restrict diagonal = cost + lo + u;
+      const int xr_end = x_end - lo - u;
+      for (int xr = kQ; xr < xr_end; ++xr)
+        right_best[xr] = std::min(right_best[xr], std::uint32_t{diagonal[xr]} << kUnitBits | unit);
     }
     for (int u = 0; u < units_; ++u) {
       const std::uint16_t* __restrict cost = cost_.data() + at(u, 0);
-      for (int x = first_x(u); x < x_end; ++x) {
+      const int x_first = first_x(u);
+      for (int x = x_first; x < x_end; ++x) {
         const int bu = static_cast<int>(best[x] & (kMaxDisparities - 1));
         const bool far = u < bu - 1 || u > bu + 1;
         second[x] = far ? std::min<std::uint32_t>(second[x], cost[x]) : second[x];
@@ -268,25 +316,26 @@ class RowBand {
     }
   }
 
-  const Plane<CensusCode>& cl_;
-  const Plane<CensusCode>& cr_;
+  const Plane<std::uint8_t>& left_;
+  const Plane<std::uint8_t>& right_;
   const EngineParams params_;
   const int width_;
   const int lo_, hi_, units_;
   std::vector<std::uint16_t> col_, cost_;
-  std::array<std::vector<std::uint8_t>, Win> ring_;
-  std::vector<std::uint8_t> entering_;
+  std::vector<CensusCode> census_l_, census_r_;  // rings of kRingRows rows
+  std::vector<std::uint8_t> entering_, hamming_ring_;  // the ring: the last Win rows of costs
+  std::vector<std::uint16_t> three_;  // the box's first step, one unit at a time
   std::vector<std::uint32_t> best_, second_, right_best_;
 };
 
 template <int Win>
-void compute_bands(const Plane<CensusCode>& cl, const Plane<CensusCode>& cr,
+void compute_bands(const Plane<std::uint8_t>& left, const Plane<std::uint8_t>& right,
                    const EngineParams& params, int threads, DisparityFrame& out) {
   constexpr int q = RowBand<Win>::kQ;
   const int first = q;
-  const int rows = cl.height() - 2 * q;
+  const int rows = left.height() - 2 * q;
   parallel_rows(rows, threads, [&](int begin, int end) {
-    RowBand<Win> worker(cl, cr, params);
+    RowBand<Win> worker(left, right, params);
     worker.run(first + begin, first + end, out);
   });
 }
@@ -300,7 +349,7 @@ PixelOut finish_pixel(const CostSearch& search, int last_d, int right_best_d,
 
 Plane<CensusCode> census_transform(const Plane<std::uint8_t>& image) {
   Plane<CensusCode> out(image.width(), image.height(), 0);
-  census_rows(image, 0, image.height(), out);
+  for (int y = 0; y < image.height(); ++y) census_row(image, y, out.row(y));
   return out;
 }
 
@@ -308,16 +357,11 @@ DisparityFrame compute_disparity(const Plane<std::uint8_t>& left, const Plane<st
                                  const EngineParams& params, int window, int threads) {
   check_inputs(left, right, params, window);
   DisparityFrame out = make_frame(left.width(), left.height(), params);
-  Plane<CensusCode> cl(left.width(), left.height(), 0), cr(left.width(), left.height(), 0);
-  parallel_rows(left.height(), threads, [&](int begin, int end) {
-    census_rows(left, begin, end, cl);
-    census_rows(right, begin, end, cr);
-  });
   switch (window) {
-    case 5: compute_bands<5>(cl, cr, params, threads, out); break;
-    case 7: compute_bands<7>(cl, cr, params, threads, out); break;
-    case 9: compute_bands<9>(cl, cr, params, threads, out); break;
-    case 11: compute_bands<11>(cl, cr, params, threads, out); break;
+    case 5: compute_bands<5>(left, right, params, threads, out); break;
+    case 7: compute_bands<7>(left, right, params, threads, out); break;
+    case 9: compute_bands<9>(left, right, params, threads, out); break;
+    case 11: compute_bands<11>(left, right, params, threads, out); break;
     default: break;  // rejected by check_inputs
   }
   return out;
