@@ -128,10 +128,11 @@ TEST(SubpixelOffset, IsRoundedVFitAtFullCostRange) {
 }
 
 bool ambiguous_by_definition(std::uint32_t cb, std::uint32_t c2, int uniqueness) {
-  return 256 * (std::int64_t{c2} - cb) <= std::int64_t{uniqueness} * c2;
+  return c2 == kCostNone || 256 * (std::int64_t{c2} - cb) <= std::int64_t{uniqueness} * c2;
 }
 
 std::uint8_t reliability_by_definition(std::uint32_t cb, std::uint32_t c2) {
+  if (c2 == kCostNone) return 0;
   return static_cast<std::uint8_t>(std::min<std::int64_t>(255, (std::int64_t{c2} - cb) / 4));
 }
 
@@ -148,8 +149,8 @@ TEST(Uniqueness, BoundaryValues) {
   for (int u = 0; u <= 255; ++u) {
     const auto uu = static_cast<std::uint8_t>(u);
     for (std::uint32_t cb = 0; cb <= 5808; ++cb) {
-      // No second candidate: the 13-bit "none" code is compared as it is.
-      ASSERT_EQ(is_ambiguous(cb, kCostNone, uu), ambiguous_by_definition(cb, kCostNone, u)) << cb;
+      // No second candidate: always ambiguous.
+      ASSERT_TRUE(is_ambiguous(cb, kCostNone, uu)) << cb;
       ASSERT_TRUE(is_ambiguous(cb, cb, uu)) << cb << " " << u;  // a tie is always ambiguous
     }
     // A perfect best with any second candidate > 0 passes every ratio below 1.
@@ -186,7 +187,7 @@ TEST(MarginReliability, IsQuarterMarginSaturatedAt255) {
   EXPECT_EQ(margin_reliability(0, 1019), 254);
   EXPECT_EQ(margin_reliability(0, 1020), 255);  // the first saturated margin
   EXPECT_EQ(margin_reliability(0, 5808), 255);
-  EXPECT_EQ(margin_reliability(0, kCostNone), 255);
+  EXPECT_EQ(margin_reliability(0, kCostNone), 0);  // no second candidate: no reliability
   EXPECT_EQ(margin_reliability(100, 103), 0);
   EXPECT_EQ(margin_reliability(100, 104), 1);
 }

@@ -121,9 +121,9 @@ void for_computed(const DisparityFrame& f, F&& fn) {
 TEST(StereoModel, ExtremeFrames) {
   // Flat frames have all-zero census codes: every cost is 0, so the best is the first level
   // (RANGE_EDGE). One-pixel stripes repeat every 2 px: the best is at the range's start or has
-  // an equal second 2 levels away. None of them may overflow a stage or give a VALID pixel,
-  // except the column with exactly three candidates (x = q + lo + 2): no level there is 2 from
-  // the middle one, so c2 = kCostNone and the spec passes it with reliability 255.
+  // an equal second 2 levels away. None of them may overflow a stage or give a VALID pixel, the
+  // column with exactly three candidates (x = q + lo + 2) included: no level there is 2 from
+  // the middle one, so c2 = kCostNone and the pixel is AMBIGUOUS with reliability 0.
   std::mt19937_64 rng(1);
   const int w = 90, h = 24;
   Plane<std::uint8_t> columns(w, h), rows(w, h), checker(w, h);
@@ -147,8 +147,11 @@ TEST(StereoModel, ExtremeFrames) {
         const int q = window_reach(window);
         for_computed(f, [&](int x, int y) {
           ++computed;
-          if (x == q + p.first_disparity() + 2) return;
           EXPECT_FALSE(f.flags.at(x, y) & kFlagValid) << x << "," << y << " window " << window;
+          if (x == q + p.first_disparity() + 2 && !(f.flags.at(x, y) & kFlagRangeEdge)) {
+            EXPECT_TRUE(f.flags.at(x, y) & kFlagAmbiguous) << x << "," << y;
+            EXPECT_EQ(f.reliability.at(x, y), 0) << x << "," << y;
+          }
         });
         EXPECT_GT(computed, 0);
       }

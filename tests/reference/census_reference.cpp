@@ -127,8 +127,10 @@ hls::DisparityFrame compute_disparity_reference(const Plane<std::uint8_t>& left,
           16 * (b - params.disp_offset) + v_fit_offset16(cost(x, b - 1, y), cb, cost(x, b + 1, y)));
       if (std::abs(b - right_best[x - b]) > params.lr_max_diff) flags |= hls::kFlagLrMismatch;
       // Stage 6: (c2 - cb) / c2 <= UNIQUENESS / 256, cross-multiplied.
-      if (256 * (c2 - cb) <= long{params.uniqueness} * c2) flags |= hls::kFlagAmbiguous;
-      const long reliability = std::min(255L, (c2 - cb) / 4);
+      // No second candidate (three levels, the best in the middle): nothing vouches for it.
+      const bool none = c2 == hls::kCostNone;
+      if (none || 256 * (c2 - cb) <= long{params.uniqueness} * c2) flags |= hls::kFlagAmbiguous;
+      const long reliability = none ? 0 : std::min(255L, (c2 - cb) / 4);
       out.reliability.at(x, y) = static_cast<std::uint8_t>(reliability);
       if (flags == 0 || flags == hls::kFlagTruncated)
         if (reliability >= params.reliability_min) flags |= hls::kFlagValid;

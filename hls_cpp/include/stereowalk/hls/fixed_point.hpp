@@ -79,12 +79,15 @@ constexpr std::int32_t cost_subpixel_offset16(std::uint32_t c_minus, std::uint32
 
 // ---- Uniqueness and reliability (stage 6) ---------------------------------------------------
 // AMBIGUOUS when 256 * (c2 - cb) <= UNIQUENESS * c2 (c2: the lowest cost 2+ levels from the
-// best, kCostNone when there is none; both products < 2^21).
+// best; both products < 2^21), and when there is no second candidate (c2 = kCostNone: three
+// candidates with the best in the middle), whose uniqueness nothing can vouch for.
 constexpr bool is_ambiguous(std::uint32_t c_best, std::uint32_t c_second, std::uint8_t uniqueness) {
-  return ((c_second - c_best) << kUniquenessShift) <= std::uint32_t{uniqueness} * c_second;
+  return c_second == kCostNone ||
+         ((c_second - c_best) << kUniquenessShift) <= std::uint32_t{uniqueness} * c_second;
 }
-// The margin to the second candidate, in 4 cost units, saturated to 8 bits.
+// The margin to the second candidate, in 4 cost units, saturated to 8 bits; 0 without one.
 constexpr std::uint8_t margin_reliability(std::uint32_t c_best, std::uint32_t c_second) {
+  if (c_second == kCostNone) return 0;
   return static_cast<std::uint8_t>(std::min<std::uint32_t>((c_second - c_best) >> kReliabilityShift, 255));
 }
 
