@@ -1,14 +1,13 @@
 # The RTL of the stereo engine (issue 3), first slice: the per-pixel arithmetic blocks.
 #
-# hls_cpp/tools/gen_hw_tables turns fixed_point.hpp into the Verilog view of the formats and the
-# rsqrt table, at build time, into ${STEREOWALK_HW_TABLES_DIR}:
+# hls_cpp/tools/gen_hw_tables turns fixed_point.hpp into the Verilog view of the formats, at
+# build time, into ${STEREOWALK_HW_TABLES_DIR}:
 #   stereo_fixed_point.vh    localparams, `include'd inside every module (-I this dir)
-#   stereo_rsqrt_lut.memh    the table, path given to the LutFile parameter
 # Custom commands that read them DEPEND on ${STEREOWALK_HW_TABLES} and their targets
 # add_dependencies(... stereowalk_hw_tables). Verilator testbenches live in tests/rtl/.
 
 set(_hw_dir ${CMAKE_BINARY_DIR}/rtl/generated)
-set(_hw_outputs ${_hw_dir}/stereo_fixed_point.vh ${_hw_dir}/stereo_rsqrt_lut.memh)
+set(_hw_outputs ${_hw_dir}/stereo_fixed_point.vh)
 set(_hw_tool_source ${PROJECT_SOURCE_DIR}/hls_cpp/tools/gen_hw_tables.cpp)
 
 add_executable(gen_hw_tables ${_hw_tool_source})
@@ -18,14 +17,14 @@ add_custom_command(
   OUTPUT ${_hw_outputs}
   COMMAND gen_hw_tables ${_hw_dir}
   DEPENDS gen_hw_tables
-  COMMENT "Generating the RTL's fixed-point include and rsqrt table from fixed_point.hpp"
+  COMMENT "Generating the RTL's fixed-point include from fixed_point.hpp"
   VERBATIM)
 add_custom_target(stereowalk_hw_tables ALL DEPENDS ${_hw_outputs})
 
 # verilate() runs Verilator once at configure time already, before anything is built, so the
 # first configure also generates the files (same tool, compiled by try_run; it needs only the
 # header-only fixed_point.hpp). The build-time command above keeps them up to date.
-if(NOT EXISTS ${_hw_dir}/stereo_fixed_point.vh OR NOT EXISTS ${_hw_dir}/stereo_rsqrt_lut.memh)
+if(NOT EXISTS ${_hw_dir}/stereo_fixed_point.vh)
   try_run(_hw_run _hw_compiled
     SOURCES ${_hw_tool_source}
     CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${PROJECT_SOURCE_DIR}/hls_cpp/include"
@@ -40,8 +39,8 @@ if(NOT EXISTS ${_hw_dir}/stereo_fixed_point.vh OR NOT EXISTS ${_hw_dir}/stereo_r
 endif()
 
 set(STEREOWALK_HW_TABLES_DIR ${_hw_dir}
-    CACHE INTERNAL "Directory of the generated stereo_fixed_point.vh and stereo_rsqrt_lut.memh")
-set(STEREOWALK_HW_TABLES ${_hw_outputs} CACHE INTERNAL "The generated RTL include and table")
+    CACHE INTERNAL "Directory of the generated stereo_fixed_point.vh")
+set(STEREOWALK_HW_TABLES ${_hw_outputs} CACHE INTERNAL "The generated RTL include")
 set(STEREOWALK_RTL_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "RTL sources and lint.vlt")
 
 # A static library for a verilate()d model: compiled without the project's warnings
@@ -73,15 +72,13 @@ set(STEREOWALK_ENGINE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_reset_sync.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_mcu_bus.sv
   ${STEREOWALK_REGS_SV}
-  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_rsqrt_rom.sv
-  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_rsqrt.sv
-  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_normalize_score.sv
-  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_pixel_finish.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_input_sync.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_census.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_line_delay.sv
-  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_window_sums.sv
-  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_match_unit.sv
-  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_peak_search.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_cost_unit.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_min_search.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_lr_check.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_pixel_finish.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_core.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_bt656_formatter.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_rectifier.sv

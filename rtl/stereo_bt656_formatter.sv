@@ -6,7 +6,7 @@
 // packet, SAV V=1, Width blanking words), then Height lines (EAV, SAV, Width pixel words).
 //
 // Results (result_i, in raster order of the positions the frame's mode consumes: mode 0 the
-// computed rows Radius..Height-Radius-1 and columns Radius..Width-Radius-1, mode 1 every pixel,
+// computed rows Reach..Height-Reach-1 and columns Reach..Width-Reach-1, mode 1 every pixel,
 // mode 2 none) go into a FIFO (FifoDepth x 26 bits, one block RAM, synchronous read); a result
 // arriving with the FIFO full is dropped and overflow_o pulses. The sender emits one word per
 // clock whenever it has one: border, blanking, timing and header words need no result, a
@@ -22,7 +22,7 @@
 // flush_i empties the FIFO and drops the frame in progress and the pending one; a
 // frame_start_i and a result in the same clock are kept (they belong to the new frame).
 // busy_o: a frame is being sent or pending. Parameters: Width, Height up to 16383 (the header's
-// 14-bit fields), odd Window (5..11) not above either, FifoDepth a power of two. The count of
+// 14-bit fields), odd Window (5..11), 2 (3 + Window / 2) below either, FifoDepth a power of two. The count of
 // results still to discard saturates at eight frames' worth or more (never reached: the engine
 // cannot start frames that much faster than they are sent).
 module stereo_bt656_formatter (
@@ -35,9 +35,9 @@ module stereo_bt656_formatter (
   mode_i,
   disp_min_i,
   disp_max_i,
-  texture_min_i,
-  score_min_i,
-  ambiguity_min_i,
+  disp_offset_i,
+  uniqueness_i,
+  lr_max_diff_i,
   reliability_min_i,
   result_valid_i,
   result_i,
@@ -49,17 +49,17 @@ module stereo_bt656_formatter (
 `include "stereo_fixed_point.vh"
   parameter integer Width = 352;
   parameter integer Height = 288;
-  parameter integer Window = 7;
+  parameter integer Window = 9;
   parameter integer FifoDepth = 2048;
 
   localparam integer ResultBits = 26;  // {disparity16[9:0], reliability[7:0], flags[7:0]}
-  localparam integer Radius = Window / 2;
+  localparam integer Reach = 3 + Window / 2;  // census radius + window radius
   localparam integer FifoBits = $clog2(FifoDepth);
   localparam integer Line0Words = Width + 9;  // EAV, 7 header words, SAV, blanking
   localparam integer LineWords = Width + 2;  // EAV, SAV, pixels
   localparam integer LineBits = $clog2(Height + 1);
   localparam integer PosBits = $clog2(Line0Words);
-  localparam integer ComputedResults = (Width - 2 * Radius) * (Height - 2 * Radius);
+  localparam integer ComputedResults = (Width - 2 * Reach) * (Height - 2 * Reach);
   localparam integer FrameResults = Width * Height;
   // Results still to discard for dropped frames; a few frames' worth, saturating.
   localparam integer SkipBits = $clog2(FrameResults + 1) + 3;
@@ -68,7 +68,7 @@ module stereo_bt656_formatter (
   localparam integer UserWords = 21;
   localparam logic [7:0] AncDid = 8'h53;
   localparam logic [7:0] AncSdid = 8'h01;
-  localparam logic [6:0] FormatVersion = 7'd1;
+  localparam logic [6:0] FormatVersion = 7'd2;
   localparam logic [13:0] WidthField = 14'(Width);
   localparam logic [13:0] HeightField = 14'(Height);
   localparam logic [6:0] WindowField = 7'(Window);
@@ -90,9 +90,9 @@ module stereo_bt656_formatter (
   input  logic [1:0]            mode_i;
   input  logic [5:0]            disp_min_i;
   input  logic [5:0]            disp_max_i;
-  input  logic [7:0]            texture_min_i;
-  input  logic [7:0]            score_min_i;
-  input  logic [7:0]            ambiguity_min_i;
+  input  logic [5:0]            disp_offset_i;
+  input  logic [7:0]            uniqueness_i;
+  input  logic [5:0]            lr_max_diff_i;
   input  logic [7:0]            reliability_min_i;
   input  logic                  result_valid_i;
   input  logic [ResultBits-1:0] result_i;
@@ -101,9 +101,9 @@ module stereo_bt656_formatter (
   output logic                  overflow_o;
   output logic                  busy_o;
 
-  // A frame's header values: {frame_number, status, mode, disp_min, disp_max, texture_min,
-  // score_min, ambiguity_min, reliability_min}.
-  localparam integer HeaderBits = 16 + 7 + 2 + 6 + 6 + 4 * 8;
+  // A frame's header values: {frame_number, status, mode, disp_min, disp_max, disp_offset,
+  // uniqueness, lr_max_diff, reliability_min}.
+  localparam integer HeaderBits = 16 + 7 + 2 + 6 + 6 + 6 + 8 + 6 + 8;
 
   // ---- Result FIFO: block RAM with its output register as the head --------------------------
   logic [ResultBits-1:0] fifo_mem [FifoDepth];
@@ -166,19 +166,19 @@ module stereo_bt656_formatter (
   logic [1:0]  cur_mode;
   logic [5:0]  cur_disp_min;
   logic [5:0]  cur_disp_max;
-  logic [7:0]  cur_texture_min;
-  logic [7:0]  cur_score_min;
-  logic [7:0]  cur_ambiguity_min;
+  logic [5:0]  cur_disp_offset;
+  logic [7:0]  cur_uniqueness;
+  logic [5:0]  cur_lr_max_diff;
   logic [7:0]  cur_reliability_min;
-  assign {cur_number, cur_status, cur_mode, cur_disp_min, cur_disp_max, cur_texture_min,
-          cur_score_min, cur_ambiguity_min, cur_reliability_min} = cur_header_q;
+  assign {cur_number, cur_status, cur_mode, cur_disp_min, cur_disp_max, cur_disp_offset,
+          cur_uniqueness, cur_lr_max_diff, cur_reliability_min} = cur_header_q;
 
   logic [HeaderBits-1:0] start_header;
   logic [1:0]            start_mode;
   logic [1:0]            pend_mode;
   assign start_mode   = (mode_i == 2'd3) ? 2'd2 : mode_i;
   assign start_header = {frame_number_i, status_i, start_mode, disp_min_i, disp_max_i,
-                         texture_min_i, score_min_i, ambiguity_min_i, reliability_min_i};
+                         disp_offset_i, uniqueness_i, lr_max_diff_i, reliability_min_i};
   assign pend_mode    = pend_header_q[HeaderBits-16-7-2 +: 2];
 
   // Results a frame of this mode consumes.
@@ -210,11 +210,11 @@ module stereo_bt656_formatter (
   assign last_word    = (line_q == LineBits'(Height)) && last_in_line;
   assign pix_x        = 10'(pos_q) - 10'd2;
   assign pix_y        = 9'(line_q) - 9'd1;
-  // Image row line_q - 1 in Radius..Height-Radius-1, column pos_q - 2 in Radius..Width-Radius-1
-  assign computed     = (line_q >= LineBits'(Radius + 1))
-                     && (line_q < LineBits'(Height - Radius + 1))
-                     && (pos_q >= PosBits'(Radius + 2))
-                     && (pos_q < PosBits'(Width - Radius + 2));
+  // Image row line_q - 1 in Reach..Height-Reach-1, column pos_q - 2 in Reach..Width-Reach-1
+  assign computed     = (line_q >= LineBits'(Reach + 1))
+                     && (line_q < LineBits'(Height - Reach + 1))
+                     && (pos_q >= PosBits'(Reach + 2))
+                     && (pos_q < PosBits'(Width - Reach + 2));
   assign want_result  = active_q && !line0 && (pos_q >= PosBits'(2))
                      && ((cur_mode == 2'd0 && computed) || cur_mode == 2'd1);
   assign skipping     = skip_q != '0;
@@ -231,9 +231,9 @@ module stereo_bt656_formatter (
   logic [31:0]            anc_word;
 
   assign udw = {{6'd0, cur_reliability_min[7]}, cur_reliability_min[6:0],
-                {6'd0, cur_ambiguity_min[7]}, cur_ambiguity_min[6:0],
-                {6'd0, cur_score_min[7]}, cur_score_min[6:0],
-                {6'd0, cur_texture_min[7]}, cur_texture_min[6:0],
+                7'd0, {1'b0, cur_lr_max_diff},
+                {6'd0, cur_uniqueness[7]}, cur_uniqueness[6:0],
+                7'd0, {1'b0, cur_disp_offset},
                 {1'b0, cur_disp_max}, {1'b0, cur_disp_min},
                 WindowField,
                 HeightField[13:7], HeightField[6:0],

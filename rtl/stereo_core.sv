@@ -1,23 +1,25 @@
-// The stereo engine's datapath: from the input elements (one per pass of each pixel, raster
-// order) to one result per pixel, bit for bit hls::compute_disparity (hls_cpp/README.md).
+// The stereo engine's datapath: from the input pixels (raster order, one element each) to one
+// result per pixel, bit for bit hls::compute_disparity (hls_cpp/README.md).
 //
-//   stage 0   element in; line delay (the row leaving the window) and column RAMs read
-//   stage 1   column sums updated (left, right, and every unit's L * R(x - d)); the entering
-//             and leaving right pixels of the last 64 columns feed the units
-//   stage 2   horizontal boxes
-//   stage 4   window sums and variances; the right variance enters the rsqrt
-//   stage 6   right normalization M_R joins the 64-deep right-window history the units tap;
-//             covariance per unit
-//   stage 7   range mask per unit; score multiply
-//   stage 8   scores into the peak search
-//   stage 8 + PeakLatency   best/second peak into stereo_pixel_finish (5 clocks)
+//   stage 0    element in; right pixel delayed by DISP_OFFSET; census line RAMs read
+//   stage 3    census codes of the centre (x - 3, y - 3), both cameras; into the code line delay
+//   stage 4    codes of the entering row and of the row leaving the window (Window rows up);
+//              the right codes of the last 64 columns (both rows) feed the cost units
+//   stage 6    window costs C(x - q, y - q, DISP_OFFSET + u) of the 64 units
+//   stage 7    costs outside the pixel's range (d < lo, d > last_d, or no window) set to NONE
+//   stage 9    best, neighbours, second (stereo_min_search); a step of the left-right check
+//   stage 10   the entry that waited 64 steps, with the right view's best at its match
+//   stage 12   stereo_pixel_finish; stage 13 the result register
 // A result leaves for every pixel of a mode-1 frame (its left luma) and for every computed
-// pixel of a mode-0 frame (rows and columns Window-1 .. end of the input, i.e. window centres
-// r .. size-r-1); mode 2 frames produce none. The frame's parameters are written into the bank of
-// its tag with its first element (params_write_i) and read by its elements later, so a frame
-// never mixes parameters even while the previous frame's last pixels are still in flight.
+// pixel of a mode-0 frame (centres q .. size-q-1, q = 3 + Window/2, i.e. input rows and
+// columns 2q .. end), in raster order, 64 steps after its element reached stage 9; mode-2
+// frames produce none. Steps are the elements at stage 9 and, after a frame's last pixel, drain
+// steps on idle clocks (64 in all), so a frame's results end at most 64 clocks after its last
+// element arrives and the camera is never held. The frame's parameters are written into the
+// bank of its tag with its first element (params_write_i) and read by its elements later, so a
+// frame never mixes parameters even while the previous frame's last pixels are in flight.
 // flush_i (with the first element after an abandoned frame, if any) drops every element older
-// than the one entering this clock.
+// than the one entering this clock. Only the 64-unit engine exists (NumUnits = 64).
 module stereo_core (
   clk_i,
   rst_ni,
@@ -25,19 +27,16 @@ module stereo_core (
   el_valid_i,
   el_x_i,
   el_y_i,
-  el_pass_i,
-  el_first_pass_i,
-  el_last_pass_i,
   el_tag_i,
   el_left_i,
   el_right_i,
   params_write_i,
   mode_i,
+  disp_offset_i,
   disp_min_i,
   disp_max_i,
-  texture_min_i,
-  score_min_i,
-  ambiguity_min_i,
+  uniqueness_i,
+  lr_max_diff_i,
   reliability_min_i,
   result_valid_o,
   result_o
@@ -45,25 +44,22 @@ module stereo_core (
 `include "stereo_fixed_point.vh"
   parameter integer Width = 352;
   parameter integer Height = 288;
-  parameter integer Window = 7;
+  parameter integer Window = 9;
   parameter integer NumUnits = 64;
-  parameter LutFile = "stereo_rsqrt_lut.memh";
-  localparam integer R = Window / 2;
-  localparam integer N = Window * Window;
-  localparam integer Disps = STEREO_MAX_DISPARITIES;
-  localparam integer Passes = Disps / NumUnits;
-  localparam integer PassBits = (Passes > 1) ? $clog2(Passes) : 1;
+  localparam integer A = Window / 2;
+  localparam integer Q = STEREO_CENSUS_RADIUS + A;
+  localparam integer Units = STEREO_MAX_DISPARITIES;
+  localparam integer UB = $clog2(Units);
   localparam integer XBits = $clog2(Width + 1);
   localparam integer YBits = $clog2(Height);
   localparam integer XAddrBits = $clog2(Width);
-  localparam integer UnitAddrBits = $clog2(Width * Passes);
-  localparam integer SumBits = $clog2(N * 255 + 1);
-  localparam integer VB = STEREO_VARIANCE_BITS;
-  localparam integer SB = STEREO_SCORE_BITS;
+  localparam integer CB = STEREO_CENSUS_BITS;
+  localparam integer CostBits = STEREO_COST_BITS;
   localparam integer DB = STEREO_DISP_BITS;
-  localparam integer EB = STEREO_RSQRT_EXP_BITS;
+  localparam integer LB = DB + 1;
   localparam integer OutBits = STEREO_DISP_BITS + STEREO_SUBPIXEL_BITS;
   localparam integer ResultBits = OutBits + 16;
+  localparam logic [CostBits-1:0] None = CostBits'(STEREO_COST_NONE);
 
   input  logic                  clk_i;
   input  logic                  rst_ni;
@@ -71,61 +67,59 @@ module stereo_core (
   input  logic                  el_valid_i;
   input  logic [XBits-1:0]      el_x_i;
   input  logic [YBits-1:0]      el_y_i;
-  input  logic [PassBits-1:0]   el_pass_i;
-  input  logic                  el_first_pass_i;
-  input  logic                  el_last_pass_i;
   input  logic                  el_tag_i;
   input  logic [7:0]            el_left_i;
   input  logic [7:0]            el_right_i;
   input  logic                  params_write_i;
   input  logic [1:0]            mode_i;
+  input  logic [DB-1:0]         disp_offset_i;
   input  logic [DB-1:0]         disp_min_i;
   input  logic [DB-1:0]         disp_max_i;
-  input  logic [7:0]            texture_min_i;
-  input  logic [7:0]            score_min_i;
-  input  logic [7:0]            ambiguity_min_i;
+  input  logic [7:0]            uniqueness_i;
+  input  logic [DB-1:0]         lr_max_diff_i;
   input  logic [7:0]            reliability_min_i;
   output logic                  result_valid_o;
   output logic [ResultBits-1:0] result_o;
 
+  // The left-right chain and the unit taps assume one unit per level of the 64 searched.
+  if (NumUnits != Units) begin : g_units_check
+    $error("stereo_core: NumUnits must be %0d (one unit per searched level)", Units);
+  end
+  if (Width < 2 * Q + 3 || Height < 2 * Q + 1) begin : g_size_check
+    $error("stereo_core: the image is smaller than the window of census codes reads");
+  end
+
   // ---- Parameter banks, one per frame tag -------------------------------------------------------
   logic [1:0]    bank_mode_q            [2];
+  logic [DB-1:0] bank_disp_offset_q     [2];
   logic [DB-1:0] bank_disp_min_q        [2];
   logic [DB-1:0] bank_disp_max_q        [2];
-  logic [VB-1:0] bank_texture_var_q     [2];
-  logic [7:0]    bank_score_min_q       [2];
-  logic [7:0]    bank_ambiguity_min_q   [2];
+  logic [7:0]    bank_uniqueness_q      [2];
+  logic [DB-1:0] bank_lr_max_diff_q     [2];
   logic [7:0]    bank_reliability_min_q [2];
 
   always_ff @(posedge clk_i) begin
     if (params_write_i) begin
       bank_mode_q[el_tag_i]            <= mode_i;
+      bank_disp_offset_q[el_tag_i]     <= disp_offset_i;
       bank_disp_min_q[el_tag_i]        <= disp_min_i;
       bank_disp_max_q[el_tag_i]        <= disp_max_i;
-      // N^2 * TEXTURE_MIN^2 (< 2^30): the variance below which a window is low texture.
-      bank_texture_var_q[el_tag_i]     <= VB'(VB'(N * N) * VB'(16'(texture_min_i) * 16'(texture_min_i)));
-      bank_score_min_q[el_tag_i]       <= score_min_i;
-      bank_ambiguity_min_q[el_tag_i]   <= ambiguity_min_i;
+      bank_uniqueness_q[el_tag_i]      <= uniqueness_i;
+      bank_lr_max_diff_q[el_tag_i]     <= lr_max_diff_i;
       bank_reliability_min_q[el_tag_i] <= reliability_min_i;
     end
   end
 
-  // ---- Element record through stages 1 .. 8 ---------------------------------------------------
-  // Per stage: x, pass, first/last pass, frame tag, "a row leaves the window" (y >= Window),
-  // "window complete" (x >= Window-1 and y >= Window-1: a computed pixel), the left pixel.
-  localparam integer Stages = 8;
-  logic [Stages:1]      st_valid_q;
-  logic [XBits-1:0]     st_x_q        [1:Stages];
-  logic [PassBits-1:0]  st_pass_q     [1:Stages];
-  logic [Stages:1]      st_first_q;
-  logic [Stages:1]      st_last_q;
-  logic [Stages:1]      st_tag_q;
-  logic [Stages:1]      st_leave_ok_q;
-  logic [Stages:1]      st_computed_q;
-  logic [7:0]           st_left_q     [1:Stages];
-  logic el_y_zero;
-
-  assign el_y_zero = el_y_i == '0;
+  // ---- Element record through stages 1 .. 9 ---------------------------------------------------
+  // x, y (to stage 4), frame tag, "computed" (a window centre), "the frame's last pixel", luma.
+  localparam integer Stages = 9;
+  logic [Stages:1]  st_valid_q;
+  logic [XBits-1:0] st_x_q        [1:Stages];
+  logic [YBits-1:0] st_y_q        [1:4];
+  logic [Stages:1]  st_tag_q;
+  logic [Stages:1]  st_computed_q;
+  logic [Stages:1]  st_last_q;
+  logic [7:0]       st_left_q     [1:Stages];
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -138,379 +132,311 @@ module stereo_core (
 
   always_ff @(posedge clk_i) begin
     st_x_q[1]        <= el_x_i;
-    st_pass_q[1]     <= el_pass_i;
-    st_first_q[1]    <= el_first_pass_i;
-    st_last_q[1]     <= el_last_pass_i;
+    st_y_q[1]        <= el_y_i;
     st_tag_q[1]      <= el_tag_i;
-    st_leave_ok_q[1] <= el_y_i >= YBits'(Window);
-    st_computed_q[1] <= el_x_i >= XBits'(Window - 1) && el_y_i >= YBits'(Window - 1);
+    st_computed_q[1] <= el_x_i >= XBits'(2 * Q) && el_y_i >= YBits'(2 * Q);
+    st_last_q[1]     <= el_x_i == XBits'(Width - 1) && el_y_i == YBits'(Height - 1);
     st_left_q[1]     <= el_left_i;
     for (int s = 2; s <= Stages; s++) begin
       st_x_q[s]        <= st_x_q[s-1];
-      st_pass_q[s]     <= st_pass_q[s-1];
-      st_first_q[s]    <= st_first_q[s-1];
-      st_last_q[s]     <= st_last_q[s-1];
       st_tag_q[s]      <= st_tag_q[s-1];
-      st_leave_ok_q[s] <= st_leave_ok_q[s-1];
       st_computed_q[s] <= st_computed_q[s-1];
+      st_last_q[s]     <= st_last_q[s-1];
       st_left_q[s]     <= st_left_q[s-1];
+    end
+    for (int s = 2; s <= 4; s++) st_y_q[s] <= st_y_q[s-1];
+  end
+
+  // ---- Stage 0: the right stream delayed by DISP_OFFSET elements ------------------------------
+  // Unit u then compares left column x with right column x - DISP_OFFSET - u. The first
+  // elements of a frame read the previous frame's pixels: columns no used cost reaches.
+  logic [DB-1:0] offset0;
+  logic [7:0]    right_dly_q [Units-1];
+  logic [7:0]    right0;
+
+  assign offset0 = params_write_i ? disp_offset_i : bank_disp_offset_q[el_tag_i];
+  assign right0 = (offset0 == '0) ? el_right_i : right_dly_q[offset0 - DB'(1)];
+
+  always_ff @(posedge clk_i) begin
+    if (el_valid_i) begin
+      right_dly_q[0] <= el_right_i;
+      for (int k = 1; k < Units - 1; k++) right_dly_q[k] <= right_dly_q[k-1];
     end
   end
 
-  // ---- Stage 0: line delay ------------------------------------------------------------------------
-  logic el_pixel;  // first pass of an accepted pixel
-  logic [15:0] leaving;
-  assign el_pixel = el_valid_i && el_first_pass_i;
+  // ---- Stages 0 .. 3: census codes ----------------------------------------------------------
+  logic [CB-1:0] code_l3;
+  logic [CB-1:0] code_r3;
+
+  stereo_census #(
+    .Width(Width)
+  ) u_census_left (
+    .clk_i  (clk_i),
+    .rst_ni (rst_ni),
+    .valid_i(el_valid_i),
+    .x_i    (XAddrBits'(el_x_i)),
+    .pix_i  (el_left_i),
+    .code_o (code_l3)
+  );
+
+  stereo_census #(
+    .Width(Width)
+  ) u_census_right (
+    .clk_i  (clk_i),
+    .rst_ni (rst_ni),
+    .valid_i(el_valid_i),
+    .x_i    (XAddrBits'(el_x_i)),
+    .pix_i  (right0),
+    .code_o (code_r3)
+  );
+
+  // ---- Stage 3 .. 4: the codes of the row leaving the window ----------------------------------
+  logic [2*CB-1:0] leaving4;
+  logic [CB-1:0]   code_l4_q;
+  logic [CB-1:0]   code_r4_q;
 
   stereo_line_delay #(
     .Width(Width),
     .Lines(Window),
-    .Bits (16)
-  ) u_line_delay (
+    .Bits (2 * CB)
+  ) u_code_delay (
     .clk_i  (clk_i),
     .rst_ni (rst_ni),
-    .valid_i(el_pixel),
-    .in_i   ({el_left_i, el_right_i}),
-    .out_o  (leaving)
+    .valid_i(st_valid_q[3]),
+    .in_i   ({code_l3, code_r3}),
+    .out_o  (leaving4)
   );
 
-  // Stage 1: the leaving row's pixels, 0 until Window rows of this frame have entered.
-  logic [7:0] l_out1;
-  logic [7:0] r_out1;
-  logic [7:0] l_in1;
-  logic [7:0] r_in1;
-  logic [7:0] r_in1_q;
-  assign l_out1 = st_leave_ok_q[1] ? leaving[15:8] : 8'd0;
-  assign r_out1 = st_leave_ok_q[1] ? leaving[7:0] : 8'd0;
-  assign l_in1  = st_left_q[1];
-  assign r_in1  = r_in1_q;
+  always_ff @(posedge clk_i) begin
+    code_l4_q <= code_l3;
+    code_r4_q <= code_r3;
+  end
 
-  always_ff @(posedge clk_i) r_in1_q <= el_right_i;
-
-  // ---- Window sums of both cameras (stages 0 .. 4) ----------------------------------------------
-  logic [SumBits-1:0] sum_l4;
-  logic [VB-1:0]      var_l4;
-  logic [SumBits-1:0] sum_r4;
-  logic [VB-1:0]      var_r4;
-  logic               el_x_zero;
-  logic               el_x_full;
-  assign el_x_zero = el_x_i == '0;
-  assign el_x_full = el_x_i >= XBits'(Window);
-
-  stereo_window_sums #(
-    .Width (Width),
-    .Window(Window)
-  ) u_sums_left (
-    .clk_i     (clk_i),
-    .valid_i   (el_pixel),
-    .x_i       (XAddrBits'(el_x_i)),
-    .y_zero_i  (el_y_zero),
-    .x_zero_i  (el_x_zero),
-    .x_full_i  (el_x_full),
-    .pix_i     (el_left_i),
-    .leave_i   (l_out1),
-    .sum_o     (sum_l4),
-    .variance_o(var_l4)
-  );
-
-  stereo_window_sums #(
-    .Width (Width),
-    .Window(Window)
-  ) u_sums_right (
-    .clk_i     (clk_i),
-    .valid_i   (el_pixel),
-    .x_i       (XAddrBits'(el_x_i)),
-    .y_zero_i  (el_y_zero),
-    .x_zero_i  (el_x_zero),
-    .x_full_i  (el_x_full),
-    .pix_i     (el_right_i),
-    .leave_i   (r_out1),
-    .sum_o     (sum_r4),
-    .variance_o(var_r4)
-  );
-
-  // ---- Stage 1: right pixels of the last Disps columns, entering and leaving rows ----------------
-  // view[k] = R(x - k) for the element at stage 1 (a pixel's first pass shifts its own in).
-  logic [7:0] r_in_hist_q  [Disps];
-  logic [7:0] r_out_hist_q [Disps];
-  logic [7:0] r_in_view    [Disps];
-  logic [7:0] r_out_view   [Disps];
-  logic       shift1;
-  assign shift1 = st_valid_q[1] && st_first_q[1];
+  // ---- Stage 4: right codes of the last Units columns, entering and leaving rows --------------
+  // view[u] = code R'(x - u) for the element at stage 4 (R' the delayed right stream).
+  logic [CB-1:0] r_in_hist_q  [Units-1];
+  logic [CB-1:0] r_out_hist_q [Units-1];
+  logic [CB-1:0] r_in_view    [Units];
+  logic [CB-1:0] r_out_view   [Units];
 
   always_comb begin
-    for (int k = 0; k < Disps; k++) begin
-      if (st_first_q[1]) begin
-        r_in_view[k]  = (k == 0) ? r_in1 : r_in_hist_q[k-1];
-        r_out_view[k] = (k == 0) ? r_out1 : r_out_hist_q[k-1];
-      end else begin
-        r_in_view[k]  = r_in_hist_q[k];
-        r_out_view[k] = r_out_hist_q[k];
-      end
+    r_in_view[0]  = code_r4_q;
+    r_out_view[0] = leaving4[CB-1:0];
+    for (int k = 1; k < Units; k++) begin
+      r_in_view[k]  = r_in_hist_q[k-1];
+      r_out_view[k] = r_out_hist_q[k-1];
     end
   end
 
   always_ff @(posedge clk_i) begin
-    if (shift1) begin
-      for (int k = 0; k < Disps; k++) begin
+    if (st_valid_q[4]) begin
+      for (int k = 0; k < Units - 1; k++) begin
         r_in_hist_q[k]  <= r_in_view[k];
         r_out_hist_q[k] <= r_out_view[k];
       end
     end
   end
 
-  // ---- Stages 4 .. 6: right normalization and its history ----------------------------------------
-  logic [STEREO_RSQRT_LUT_WIDTH-1:0] mant_r6;
-  logic signed [EB-1:0]              exp_r6;
-  logic [SumBits-1:0]                sum_r6;
-  logic                              rsqrt_valid;
+  // ---- Stages 4 .. 6: cost units ----------------------------------------------------------------
+  logic                      col_reset4;
+  logic                      leave4;
+  logic                      box_reset4;
+  logic                      box_full4;
+  logic [Units*CostBits-1:0] costs6;
 
-  stereo_rsqrt #(
-    .LutFile (LutFile),
-    .SideBits(SumBits)
-  ) u_rsqrt_right (
-    .clk_i     (clk_i),
-    .rst_ni    (rst_ni),
-    .flush_i   (flush_i),
-    .valid_i   (st_valid_q[4]),
-    .variance_i(var_r4),
-    .side_i    (sum_r4),
-    .valid_o   (rsqrt_valid),
-    .mantissa_o(mant_r6),
-    .exponent_o(exp_r6),
-    .side_o    (sum_r6)
-  );
+  assign col_reset4 = st_y_q[4] == '0;
+  assign leave4     = st_y_q[4] >= YBits'(Window);
+  assign box_reset4 = st_x_q[4] == '0;
+  assign box_full4  = st_x_q[4] >= XBits'(Window);
 
-  // M_R = mantissa << (9 - exponent) (hls::right_scale), shared by every unit.
-  logic [VB-1:0] scale_r6;
-  assign scale_r6 = VB'(mant_r6) << (5'd9 - 5'(exp_r6));
-
-  logic [SumBits-1:0] rs_sum_q   [Disps];
-  logic [VB-1:0]      rs_scale_q [Disps];
-  logic [SumBits-1:0] rs_sum_view   [Disps];
-  logic [VB-1:0]      rs_scale_view [Disps];
-  logic               shift6;
-  assign shift6 = st_valid_q[6] && st_first_q[6];
-
-  always_comb begin
-    for (int k = 0; k < Disps; k++) begin
-      if (st_first_q[6]) begin
-        rs_sum_view[k]   = (k == 0) ? sum_r6 : rs_sum_q[k-1];
-        rs_scale_view[k] = (k == 0) ? scale_r6 : rs_scale_q[k-1];
-      end else begin
-        rs_sum_view[k]   = rs_sum_q[k];
-        rs_scale_view[k] = rs_scale_q[k];
-      end
-    end
-  end
-
-  always_ff @(posedge clk_i) begin
-    if (shift6) begin
-      for (int k = 0; k < Disps; k++) begin
-        rs_sum_q[k]   <= rs_sum_view[k];
-        rs_scale_q[k] <= rs_scale_view[k];
-      end
-    end
-  end
-
-  // Left window: S_L to stage 6 (covariance), V_L on to the pixel stage.
-  logic [SumBits-1:0] sum_l5_q;
-  logic [SumBits-1:0] sum_l6_q;
-  logic [VB-1:0]      var_l_q [5:8];
-
-  always_ff @(posedge clk_i) begin
-    sum_l5_q <= sum_l4;
-    sum_l6_q <= sum_l5_q;
-    var_l_q[5] <= var_l4;
-    for (int s = 6; s <= 8; s++) var_l_q[s] <= var_l_q[s-1];
-  end
-
-  // ---- Stage 6: last searched disparity and range masks (registered into stage 7) --------------
-  logic [DB-1:0]       disp_min6;
-  logic [DB-1:0]       disp_max6;
-  logic [XBits-1:0]    x6;
-  logic [DB-1:0]       last_d6;
-  logic [NumUnits-1:0] mask7_q;
-  logic [DB-1:0]       last_d7_q;
-  logic [DB-1:0]       last_d8_q;
-
-  assign disp_min6 = bank_disp_min_q[st_tag_q[6]];
-  assign disp_max6 = bank_disp_max_q[st_tag_q[6]];
-  assign x6 = st_x_q[6];
-
-  always_comb begin
-    // last_d = min(DISP_MAX, x_centre - r) with x_centre = x - r; 0 left of the window.
-    if (x6 < XBits'(2 * R)) last_d6 = '0;
-    else if (x6 - XBits'(2 * R) < XBits'(disp_max6)) last_d6 = DB'(x6 - XBits'(2 * R));
-    else last_d6 = disp_max6;
-  end
-
-  always_ff @(posedge clk_i) begin : masks
-    logic [DB-1:0] d;
-    for (int u = 0; u < NumUnits; u++) begin
-      d = DB'({{(32 - PassBits){1'b0}}, st_pass_q[6]} * NumUnits + u);
-      mask7_q[u] <= d >= disp_min6 && d <= last_d6;
-    end
-    last_d7_q <= last_d6;
-    last_d8_q <= last_d7_q;
-  end
-
-  // ---- Matching units ---------------------------------------------------------------------------
-  logic [UnitAddrBits-1:0] unit_addr0;
-  logic [PassBits-1:0]     pass1;
-  logic [PassBits-1:0]     pass6;
-  logic [NumUnits*SB-1:0]  scores8;
-  assign unit_addr0 = UnitAddrBits'({{(32 - PassBits){1'b0}}, el_pass_i} * Width
-                                    + {{(32 - XBits){1'b0}}, el_x_i});
-  assign pass1 = st_pass_q[1];
-  assign pass6 = st_pass_q[6];
-
-  for (genvar u = 0; u < NumUnits; u++) begin : g_unit
-    logic [7:0]         r_in_tap;
-    logic [7:0]         r_out_tap;
-    logic [SumBits-1:0] sum_r_tap;
-    logic [VB-1:0]      scale_r_tap;
-    // The unit's disparity this pass: d = pass * NumUnits + u.
-    always_comb begin
-      r_in_tap    = r_in_view[u];
-      r_out_tap   = r_out_view[u];
-      sum_r_tap   = rs_sum_view[u];
-      scale_r_tap = rs_scale_view[u];
-      for (int p = 1; p < Passes; p++) begin
-        if (pass1 == PassBits'(p)) begin
-          r_in_tap  = r_in_view[p*NumUnits+u];
-          r_out_tap = r_out_view[p*NumUnits+u];
-        end
-        if (pass6 == PassBits'(p)) begin
-          sum_r_tap   = rs_sum_view[p*NumUnits+u];
-          scale_r_tap = rs_scale_view[p*NumUnits+u];
-        end
-      end
-    end
-
-    stereo_match_unit #(
+  for (genvar u = 0; u < Units; u++) begin : g_unit
+    stereo_cost_unit #(
       .Width (Width),
-      .Window(Window),
-      .Passes(Passes)
-    ) u_unit (
-      .clk_i    (clk_i),
-      .valid_i  (el_valid_i),
-      .addr_i   (unit_addr0),
-      .y_zero_i (el_y_zero),
-      .x_zero_i (el_x_zero),
-      .x_full_i (el_x_full),
-      .l_in_i   (l_in1),
-      .r_in_i   (r_in_tap),
-      .l_out_i  (l_out1),
-      .r_out_i  (r_out_tap),
-      .sum_l_i  (sum_l6_q),
-      .sum_r_i  (sum_r_tap),
-      .scale_r_i(scale_r_tap),
-      .mask_i   (mask7_q[u]),
-      .score_o  (scores8[u*SB+:SB])
+      .Window(Window)
+    ) u_cost (
+      .clk_i      (clk_i),
+      .rst_ni     (rst_ni),
+      .valid_i    (st_valid_q[4]),
+      .x_i        (XAddrBits'(st_x_q[4])),
+      .col_reset_i(col_reset4),
+      .leave_i    (leave4),
+      .box_reset_i(box_reset4),
+      .box_full_i (box_full4),
+      .l_in_i     (code_l4_q),
+      .r_in_i     (r_in_view[u]),
+      .l_out_i    (leaving4[2*CB-1:CB]),
+      .r_out_i    (r_out_view[u]),
+      .cost_o     (costs6[u*CostBits+:CostBits])
     );
   end
 
-  // ---- Peak search (stage 8 ..) ---------------------------------------------------------------
-  localparam integer PeakSideBits = 1 + 1 + 8 + DB + VB;  // tag, computed, left, last_d, V_L
-  logic                    peak_valid;
-  logic [SB-1:0]           best;
-  logic [SB-1:0]           best_minus;
-  logic [SB-1:0]           best_plus;
-  logic [SB-1:0]           second;
-  logic [DB-1:0]           best_d;
-  logic [PeakSideBits-1:0] peak_side;
-  logic                    pk_tag;
-  logic                    pk_computed;
-  logic [7:0]              pk_left;
-  logic [DB-1:0]           pk_last_d;
-  logic [VB-1:0]           pk_var_l;
+  // ---- Stage 6: the pixel's searched range ----------------------------------------------------
+  // Unit u is searched when lo <= DISP_OFFSET + u <= last_d = min(hi, x - 2q) (x: input column).
+  logic [DB-1:0]             offset6;
+  logic [DB-1:0]             min6;
+  logic [DB-1:0]             max6;
+  logic [Units*CostBits-1:0] masked7_q;
+  logic [LB-1:0]             last_d7_q;
 
-  stereo_peak_search #(
-    .NumUnits(NumUnits),
-    .SideBits(PeakSideBits)
-  ) u_peak (
-    .clk_i       (clk_i),
-    .rst_ni      (rst_ni),
-    .flush_i     (flush_i),
-    .valid_i     (st_valid_q[8]),
-    .first_pass_i(st_first_q[8]),
-    .last_pass_i (st_last_q[8]),
-    .pass_i      (st_pass_q[8]),
-    .scores_i    (scores8),
-    .side_i      ({st_tag_q[8], st_computed_q[8], st_left_q[8], last_d8_q,
-                   var_l_q[8]}),
-    .valid_o     (peak_valid),
-    .best_o      (best),
-    .best_minus_o(best_minus),
-    .best_plus_o (best_plus),
-    .second_o    (second),
-    .best_d_o    (best_d),
-    .side_o      (peak_side)
+  assign offset6 = bank_disp_offset_q[st_tag_q[6]];
+  assign min6    = bank_disp_min_q[st_tag_q[6]];
+  assign max6    = bank_disp_max_q[st_tag_q[6]];
+
+  always_ff @(posedge clk_i) begin : range_mask
+    logic [XBits:0] reach;  // x - 2q - DISP_OFFSET: the largest unit with a right window
+    logic [LB-1:0]  hi;
+    hi = LB'(offset6) + LB'(max6);
+    reach = {1'b0, st_x_q[6]} - (XBits + 1)'(2 * Q) - (XBits + 1)'(offset6);
+    for (int u = 0; u < Units; u++) begin
+      if (st_computed_q[6] && DB'(u) >= min6 && DB'(u) <= max6 && !reach[XBits]
+          && (XBits + 1)'(u) <= reach)
+        masked7_q[u*CostBits+:CostBits] <= costs6[u*CostBits+:CostBits];
+      else
+        masked7_q[u*CostBits+:CostBits] <= None;
+    end
+    if ({1'b0, st_x_q[6]} - (XBits + 1)'(2 * Q) >= (XBits + 1)'(hi)) last_d7_q <= hi;
+    else last_d7_q <= LB'(st_x_q[6] - XBits'(2 * Q));
+  end
+
+  // ---- Stages 7 .. 9: minimum search ------------------------------------------------------------
+  logic                      ms_valid;
+  logic [CostBits-1:0]       ms_best;
+  logic [UB-1:0]             ms_best_u;
+  logic [CostBits-1:0]       ms_minus;
+  logic [CostBits-1:0]       ms_plus;
+  logic [CostBits-1:0]       ms_second;
+  logic [Units*CostBits-1:0] ms_costs;
+  logic [LB-1:0]             ms_last_d;
+
+  stereo_min_search #(
+    .NumUnits(Units),
+    .UserBits(LB)
+  ) u_min_search (
+    .clk_i   (clk_i),
+    .rst_ni  (rst_ni),
+    .flush_i (flush_i),
+    .valid_i (st_valid_q[7]),
+    .costs_i (masked7_q),
+    .user_i  (last_d7_q),
+    .valid_o (ms_valid),
+    .best_o  (ms_best),
+    .best_u_o(ms_best_u),
+    .minus_o (ms_minus),
+    .plus_o  (ms_plus),
+    .second_o(ms_second),
+    .costs_o (ms_costs),
+    .user_o  (ms_last_d)
   );
-  assign {pk_tag, pk_computed, pk_left, pk_last_d, pk_var_l} = peak_side;
 
-  // ---- Per-pixel stage ------------------------------------------------------------------------
-  localparam integer UserBits = 2 + 1 + 8;  // mode, computed, left
-  logic                pf_valid;
-  logic [OutBits-1:0]  pf_disparity16;
-  logic [7:0]          pf_reliability;
-  logic [7:0]          pf_flags;
-  logic [UserBits-1:0] pf_user;
+  // ---- Stage 9: left-right check steps ----------------------------------------------------------
+  logic [6:0] drain_q;
+  logic       step9;
+  logic [1:0] mode9;
+  logic       entry9;
+
+  assign step9  = st_valid_q[9] || drain_q != '0;
+  assign mode9  = bank_mode_q[st_tag_q[9]];
+  assign entry9 = st_valid_q[9] && (mode9 == 2'd1 || (mode9 == 2'd0 && st_computed_q[9]));
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) drain_q <= '0;
+    else if (flush_i) drain_q <= '0;
+    else if (st_valid_q[9] && st_last_q[9]) drain_q <= 7'(Units);
+    else if (step9 && drain_q != '0) drain_q <= drain_q - 7'd1;
+  end
+
+  // The entry: tag, luma mode, luma, the search and last_d.
+  localparam integer EntryBits = 1 + 1 + 8 + 4 * CostBits + LB;
+  logic                      lr_valid;
+  logic [UB-1:0]             lr_right_u;
+  logic [EntryBits-1:0]      lr_entry;
+  logic [UB-1:0]             lr_best_u;
+  logic [Units*CostBits-1:0] lr_costs;
+
+  assign lr_costs = st_valid_q[9] ? ms_costs : {Units{None}};
+
+  stereo_lr_check #(
+    .NumUnits(Units),
+    .DataBits(EntryBits + UB)
+  ) u_lr_check (
+    .clk_i        (clk_i),
+    .rst_ni       (rst_ni),
+    .flush_i      (flush_i),
+    .step_i       (step9),
+    .costs_i      (lr_costs),
+    .in_valid_i   (entry9),
+    .in_best_u_i  (ms_best_u),
+    .in_data_i    ({st_tag_q[9], mode9 == 2'd1, st_left_q[9], ms_best, ms_minus, ms_plus,
+                    ms_second, ms_last_d, ms_best_u}),
+    .out_valid_o  (lr_valid),
+    .out_right_u_o(lr_right_u),
+    .out_data_o   ({lr_entry, lr_best_u})
+  );
+
+  // ---- Stage 10: per-pixel stage ----------------------------------------------------------------
+  logic                pf_tag;
+  logic                pf_luma;
+  logic [7:0]          pf_left;
+  logic [CostBits-1:0] pf_best;
+  logic [CostBits-1:0] pf_minus;
+  logic [CostBits-1:0] pf_plus;
+  logic [CostBits-1:0] pf_second;
+  logic [LB-1:0]       pf_last_d;
+  logic [DB-1:0]       pf_offset;
+  assign {pf_tag, pf_luma, pf_left, pf_best, pf_minus, pf_plus, pf_second, pf_last_d} = lr_entry;
+  assign pf_offset = bank_disp_offset_q[pf_tag];
+
+  logic               fin_valid;
+  logic [OutBits-1:0] fin_disparity16;
+  logic [7:0]         fin_reliability;
+  logic [7:0]         fin_flags;
+  logic [8:0]         fin_user;
 
   stereo_pixel_finish #(
-    .LutFile (LutFile),
-    .UserBits(UserBits)
+    .UserBits(9)
   ) u_finish (
     .clk_i            (clk_i),
     .rst_ni           (rst_ni),
     .flush_i          (flush_i),
-    .valid_i          (peak_valid),
-    .user_i           ({bank_mode_q[pk_tag], pk_computed, pk_left}),
-    .best_i           (best),
-    .best_minus_i     (best_minus),
-    .best_plus_i      (best_plus),
-    .second_i         (second),
-    .best_d_i         (best_d),
-    .last_d_i         (pk_last_d),
-    .variance_l_i     (pk_var_l),
-    .texture_var_min_i(bank_texture_var_q[pk_tag]),
-    .disp_min_i       (bank_disp_min_q[pk_tag]),
-    .disp_max_i       (bank_disp_max_q[pk_tag]),
-    .score_min_i      (bank_score_min_q[pk_tag]),
-    .ambiguity_min_i  (bank_ambiguity_min_q[pk_tag]),
-    .reliability_min_i(bank_reliability_min_q[pk_tag]),
-    .valid_o          (pf_valid),
-    .disparity16_o    (pf_disparity16),
-    .reliability_o    (pf_reliability),
-    .flags_o          (pf_flags),
-    .user_o           (pf_user)
+    .valid_i          (lr_valid),
+    .user_i           ({pf_luma, pf_left}),
+    .best_i           (pf_best),
+    .minus_i          (pf_minus),
+    .plus_i           (pf_plus),
+    .second_i         (pf_second),
+    .best_d_i         (LB'(pf_offset) + LB'(lr_best_u)),
+    .last_d_i         (pf_last_d),
+    .right_best_d_i   (LB'(pf_offset) + LB'(lr_right_u)),
+    .disp_offset_i    (pf_offset),
+    .disp_min_i       (bank_disp_min_q[pf_tag]),
+    .disp_max_i       (bank_disp_max_q[pf_tag]),
+    .uniqueness_i     (bank_uniqueness_q[pf_tag]),
+    .lr_max_diff_i    (bank_lr_max_diff_q[pf_tag]),
+    .reliability_min_i(bank_reliability_min_q[pf_tag]),
+    .valid_o          (fin_valid),
+    .disparity16_o    (fin_disparity16),
+    .reliability_o    (fin_reliability),
+    .flags_o          (fin_flags),
+    .user_o           (fin_user)
   );
 
   // ---- Result ---------------------------------------------------------------------------------
-  logic [1:0] res_mode;
-  logic       res_computed;
-  logic [7:0] res_left;
-  assign {res_mode, res_computed, res_left} = pf_user;
-
   logic                  result_valid_q;
   logic [ResultBits-1:0] result_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) result_valid_q <= 1'b0;
-    else result_valid_q <= pf_valid && !flush_i
-                           && (res_mode == 2'd1 || (res_mode == 2'd0 && res_computed));
+    else result_valid_q <= fin_valid && !flush_i;
   end
 
   always_ff @(posedge clk_i) begin
-    result_q <= (res_mode == 2'd1) ? ResultBits'(res_left)
-                                   : {pf_disparity16, pf_reliability, pf_flags};
+    result_q <= fin_user[8] ? ResultBits'(fin_user[7:0])
+                            : {fin_disparity16, fin_reliability, fin_flags};
   end
 
-  // Stage valids that nothing but the next stage needs, the pass of stages without a mux.
+  // Stage valids that nothing but the next stage needs.
   logic unused_stage;
-  assign unused_stage = ^{rsqrt_valid, st_valid_q[2], st_valid_q[3], st_valid_q[5],
-                          st_valid_q[7], st_last_q[7:1], st_computed_q[7:1]};
+  assign unused_stage = ^{st_valid_q[2], ms_valid};
 
   assign result_valid_o = result_valid_q;
   assign result_o       = result_q;

@@ -7,7 +7,8 @@
 //                             \-> the rectifier's map RAM (MAP_ADDR_LO/HI, MAP_DATA)
 //
 // Shadowed parameters: the register block holds what the microcontroller wrote; at each frame
-// start the set is checked (every field in its range, DISP_MAX >= DISP_MIN + 2) and becomes
+// start the set is checked (every field in its range, DISP_MAX >= DISP_MIN + 2, DISP_OFFSET +
+// DISP_MIN <= Width - 2 q - 3 with q = 3 + Window / 2, as hls::EngineParams::check) and becomes
 // the frame's set, or, if inconsistent, the previous set stays and STATUS.PARAMS_REJECTED is
 // set. The core keeps one set per frame tag, so a write in mid-frame never reaches that frame.
 // The frame start is the camera's: the first pixel the rectifier takes (a rectified frame
@@ -37,13 +38,13 @@ module stereo_engine (
 `include "stereo_regs.vh"
   parameter integer Width = 352;
   parameter integer Height = 288;
-  parameter integer Window = 7;
+  parameter integer Window = 9;
   parameter integer NumUnits = 64;
   parameter integer FifoDepth = 2048;
   parameter integer BandRows = STEREO_RECT_DEFAULT_BAND_ROWS;  // the rectifier's line buffers
-  parameter LutFile = "stereo_rsqrt_lut.memh";
-  localparam integer Passes = STEREO_MAX_DISPARITIES / NumUnits;
-  localparam integer PassBits = (Passes > 1) ? $clog2(Passes) : 1;
+  localparam integer Passes = 1;  // NumUnits = 64 only (stereo_core checks it)
+  localparam integer PassBits = 1;
+  localparam integer Reach = STEREO_CENSUS_RADIUS + Window / 2;
   localparam integer XBits = $clog2(Width + 1);
   localparam integer YBits = $clog2(Height);
   localparam integer DB = STEREO_DISP_BITS;
@@ -106,9 +107,9 @@ module stereo_engine (
   logic        params_pending;
   logic [5:0]  reg_disp_min;
   logic [5:0]  reg_disp_max;
-  logic [7:0]  reg_texture_min;
-  logic [7:0]  reg_score_min;
-  logic [7:0]  reg_ambiguity_min;
+  logic [5:0]  reg_disp_offset;
+  logic [7:0]  reg_uniqueness;
+  logic [5:0]  reg_lr_max_diff;
   logic [7:0]  reg_reliability_min;
   logic [1:0]  reg_output_mode;
   logic [7:0]  reg_scratch;
@@ -147,9 +148,9 @@ module stereo_engine (
     .status_params_rejected_i(params_rejected_q),
     .disp_min_o              (reg_disp_min),
     .disp_max_o              (reg_disp_max),
-    .texture_min_o           (reg_texture_min),
-    .score_min_o             (reg_score_min),
-    .ambiguity_min_o         (reg_ambiguity_min),
+    .disp_offset_o           (reg_disp_offset),
+    .uniqueness_o            (reg_uniqueness),
+    .lr_max_diff_o           (reg_lr_max_diff),
     .reliability_min_o       (reg_reliability_min),
     .output_mode_o           (reg_output_mode),
     .frame_count_lo_i        (frame_count_lo),
@@ -299,9 +300,9 @@ module stereo_engine (
   logic       frame_taken;  // ... while CTRL.ENABLE: the engine takes the frame
   logic [5:0] act_disp_min_q;
   logic [5:0] act_disp_max_q;
-  logic [7:0] act_texture_min_q;
-  logic [7:0] act_score_min_q;
-  logic [7:0] act_ambiguity_min_q;
+  logic [5:0] act_disp_offset_q;
+  logic [7:0] act_uniqueness_q;
+  logic [5:0] act_lr_max_diff_q;
   logic [7:0] act_reliability_min_q;
   logic [1:0] act_output_mode_q;
   logic       act_rect_enable_q;
@@ -309,16 +310,16 @@ module stereo_engine (
   logic       params_take;  // the frame start takes the shadowed set: not held, and consistent
   logic [5:0] frame_disp_min;
   logic [5:0] frame_disp_max;
-  logic [7:0] frame_texture_min;
-  logic [7:0] frame_score_min;
-  logic [7:0] frame_ambiguity_min;
+  logic [5:0] frame_disp_offset;
+  logic [7:0] frame_uniqueness;
+  logic [5:0] frame_lr_max_diff;
   logic [7:0] frame_reliability_min;
   logic [1:0] frame_output_mode;
   logic [5:0] cam_set_disp_min_q;
   logic [5:0] cam_set_disp_max_q;
-  logic [7:0] cam_set_texture_min_q;
-  logic [7:0] cam_set_score_min_q;
-  logic [7:0] cam_set_ambiguity_min_q;
+  logic [5:0] cam_set_disp_offset_q;
+  logic [7:0] cam_set_uniqueness_q;
+  logic [5:0] cam_set_lr_max_diff_q;
   logic [7:0] cam_set_reliability_min_q;
   logic [1:0] cam_set_output_mode_q;
   logic [6:0] cam_set_status_q;  // STATUS as the frame started: its header's
@@ -331,8 +332,14 @@ module stereo_engine (
                                     input logic [7:0] hi);
     in_range = value >= lo && value <= hi;
   endfunction
+  // DISP_OFFSET + DISP_MIN must leave 3 candidates inside the image (EngineParams::check).
   assign params_ok = in_range(8'(reg_disp_min), 8'(STEREO_DISP_MIN_MIN), 8'(STEREO_DISP_MIN_MAX))
                      && in_range(8'(reg_disp_max), 8'(STEREO_DISP_MAX_MIN), 8'(STEREO_DISP_MAX_MAX))
+                     && in_range(8'(reg_disp_offset), 8'(STEREO_DISP_OFFSET_MIN),
+                                 8'(STEREO_DISP_OFFSET_MAX))
+                     && in_range(8'(reg_lr_max_diff), 8'(STEREO_LR_MAX_DIFF_MIN),
+                                 8'(STEREO_LR_MAX_DIFF_MAX))
+                     && 32'(reg_disp_offset) + 32'(reg_disp_min) + 2 * Reach + 3 <= Width
                      && in_range(8'(reg_output_mode), 8'(STEREO_OUTPUT_MODE_MIN),
                                  8'(STEREO_OUTPUT_MODE_MAX))
                      && {1'b0, reg_disp_max} >= {1'b0, reg_disp_min} + 7'(STEREO_DISP_RANGE_MIN_GAP);
@@ -342,9 +349,9 @@ module stereo_engine (
   assign params_take   = params_ok && !ctrl_param_hold;
   assign frame_disp_min        = params_take ? reg_disp_min : act_disp_min_q;
   assign frame_disp_max        = params_take ? reg_disp_max : act_disp_max_q;
-  assign frame_texture_min     = params_take ? reg_texture_min : act_texture_min_q;
-  assign frame_score_min       = params_take ? reg_score_min : act_score_min_q;
-  assign frame_ambiguity_min   = params_take ? reg_ambiguity_min : act_ambiguity_min_q;
+  assign frame_disp_offset     = params_take ? reg_disp_offset : act_disp_offset_q;
+  assign frame_uniqueness      = params_take ? reg_uniqueness : act_uniqueness_q;
+  assign frame_lr_max_diff     = params_take ? reg_lr_max_diff : act_lr_max_diff_q;
   assign frame_reliability_min = params_take ? reg_reliability_min : act_reliability_min_q;
   assign frame_output_mode     = params_take ? reg_output_mode : act_output_mode_q;
   // The rectifier samples it with the frame's first pixel; a frame the engine does not take
@@ -355,18 +362,18 @@ module stereo_engine (
     if (!rst_n) begin
       act_disp_min_q        <= STEREO_DISP_MIN_RESET;
       act_disp_max_q        <= STEREO_DISP_MAX_RESET;
-      act_texture_min_q     <= STEREO_TEXTURE_MIN_RESET;
-      act_score_min_q       <= STEREO_SCORE_MIN_RESET;
-      act_ambiguity_min_q   <= STEREO_AMBIGUITY_MIN_RESET;
+      act_disp_offset_q     <= STEREO_DISP_OFFSET_RESET;
+      act_uniqueness_q        <= STEREO_UNIQUENESS_RESET;
+      act_lr_max_diff_q   <= STEREO_LR_MAX_DIFF_RESET;
       act_reliability_min_q <= STEREO_RELIABILITY_MIN_RESET;
       act_output_mode_q     <= STEREO_OUTPUT_MODE_RESET;
       act_rect_enable_q     <= STEREO_RECT_CTRL_ENABLE_RESET;
     end else if (frame_taken) begin
       act_disp_min_q        <= frame_disp_min;
       act_disp_max_q        <= frame_disp_max;
-      act_texture_min_q     <= frame_texture_min;
-      act_score_min_q       <= frame_score_min;
-      act_ambiguity_min_q   <= frame_ambiguity_min;
+      act_disp_offset_q     <= frame_disp_offset;
+      act_uniqueness_q        <= frame_uniqueness;
+      act_lr_max_diff_q   <= frame_lr_max_diff;
       act_reliability_min_q <= frame_reliability_min;
       act_output_mode_q     <= frame_output_mode;
       act_rect_enable_q     <= frame_rect_enable;
@@ -379,18 +386,18 @@ module stereo_engine (
     if (!rst_n) begin
       cam_set_disp_min_q        <= STEREO_DISP_MIN_RESET;
       cam_set_disp_max_q        <= STEREO_DISP_MAX_RESET;
-      cam_set_texture_min_q     <= STEREO_TEXTURE_MIN_RESET;
-      cam_set_score_min_q       <= STEREO_SCORE_MIN_RESET;
-      cam_set_ambiguity_min_q   <= STEREO_AMBIGUITY_MIN_RESET;
+      cam_set_disp_offset_q     <= STEREO_DISP_OFFSET_RESET;
+      cam_set_uniqueness_q        <= STEREO_UNIQUENESS_RESET;
+      cam_set_lr_max_diff_q   <= STEREO_LR_MAX_DIFF_RESET;
       cam_set_reliability_min_q <= STEREO_RELIABILITY_MIN_RESET;
       cam_set_output_mode_q     <= STEREO_OUTPUT_MODE_RESET;
       cam_set_status_q          <= '0;
     end else if (frame_taken) begin
       cam_set_disp_min_q        <= frame_disp_min;
       cam_set_disp_max_q        <= frame_disp_max;
-      cam_set_texture_min_q     <= frame_texture_min;
-      cam_set_score_min_q       <= frame_score_min;
-      cam_set_ambiguity_min_q   <= frame_ambiguity_min;
+      cam_set_disp_offset_q     <= frame_disp_offset;
+      cam_set_uniqueness_q        <= frame_uniqueness;
+      cam_set_lr_max_diff_q   <= frame_lr_max_diff;
       cam_set_reliability_min_q <= frame_reliability_min;
       cam_set_output_mode_q     <= frame_output_mode;
       // STATUS before this commit, with IN_FRAME: what the model engine puts in the header.
@@ -449,8 +456,7 @@ module stereo_engine (
     .Width   (Width),
     .Height  (Height),
     .Window  (Window),
-    .NumUnits(NumUnits),
-    .LutFile (LutFile)
+    .NumUnits(NumUnits)
   ) u_core (
     .clk_i            (clk_i),
     .rst_ni           (rst_n),
@@ -458,19 +464,16 @@ module stereo_engine (
     .el_valid_i       (el_valid),
     .el_x_i           (el_x),
     .el_y_i           (el_y),
-    .el_pass_i        (el_pass),
-    .el_first_pass_i  (el_first_pass),
-    .el_last_pass_i   (el_last_pass),
     .el_tag_i         (el_tag),
     .el_left_i        (el_left),
     .el_right_i       (el_right),
     .params_write_i   (frame_start),
     .mode_i           (cam_set_output_mode_q),
+    .disp_offset_i    (DB'(cam_set_disp_offset_q)),
     .disp_min_i       (DB'(cam_set_disp_min_q)),
     .disp_max_i       (DB'(cam_set_disp_max_q)),
-    .texture_min_i    (cam_set_texture_min_q),
-    .score_min_i      (cam_set_score_min_q),
-    .ambiguity_min_i  (cam_set_ambiguity_min_q),
+    .uniqueness_i     (cam_set_uniqueness_q),
+    .lr_max_diff_i    (DB'(cam_set_lr_max_diff_q)),
     .reliability_min_i(cam_set_reliability_min_q),
     .result_valid_o   (result_valid),
     .result_o         (result)
@@ -494,9 +497,9 @@ module stereo_engine (
     .mode_i           (cam_set_output_mode_q),
     .disp_min_i       (cam_set_disp_min_q),
     .disp_max_i       (cam_set_disp_max_q),
-    .texture_min_i    (cam_set_texture_min_q),
-    .score_min_i      (cam_set_score_min_q),
-    .ambiguity_min_i  (cam_set_ambiguity_min_q),
+    .disp_offset_i    (cam_set_disp_offset_q),
+    .uniqueness_i     (cam_set_uniqueness_q),
+    .lr_max_diff_i    (cam_set_lr_max_diff_q),
     .reliability_min_i(cam_set_reliability_min_q),
     .result_valid_i   (result_valid),
     .result_i         (result),
@@ -509,5 +512,6 @@ module stereo_engine (
   // SCRATCH is only for bus tests; the formatter's busy flag is for debug probes; MAP_DATA's
   // stored byte is the bus's readback (the map RAM took it from bus_wdata).
   logic unused_engine;
-  assign unused_engine = ^{reg_scratch, formatter_busy, reg_map_data};
+  assign unused_engine = ^{reg_scratch, formatter_busy, reg_map_data, el_pass, el_first_pass,
+                           el_last_pass};
 endmodule

@@ -1,7 +1,6 @@
 // Writes the hardware view of hls_cpp's fixed-point formats, so that the RTL takes every number
 // from fixed_point.hpp and none is written by hand:
 //   stereo_fixed_point.vh   Verilog localparams (no include guard: `include it inside each module)
-//   stereo_rsqrt_lut.memh   kRsqrtLut, one 16-bit hex word per line for vn = 1024 .. 4095
 // Usage: gen_hw_tables OUT_DIR
 #include <bit>
 #include <cstdint>
@@ -20,25 +19,10 @@ namespace {
 
 namespace hls = stereowalk::hls;
 
-// Window variances (window_variance format) are below 2^30 for every supported window.
-constexpr int kVarianceBits = 30;
-// normalized_score's shift is exponent + kNormShift: LUT fraction + score shift - Q1.14 fraction.
-constexpr int kNormShift = hls::kRsqrtLutFracBits + hls::kScoreShift - hls::kScoreFracBits;
-static_assert(hls::normalized_score(1 << kNormShift, hls::Rsqrt{1, 0}) == 1);
-static_assert(hls::normalized_score((1 << kNormShift) - 1, hls::Rsqrt{1, 0}) == 0);
-constexpr int kRsqrtExpMin = hls::rsqrt(1).exponent;
-constexpr int kRsqrtExpMax = hls::rsqrt((1u << kVarianceBits) - 1).exponent;
 static_assert(hls::kMaxDisparities == 1 << std::bit_width(unsigned{hls::kMaxDisparities - 1}));
-// Bits of a two's complement integer holding lo .. hi.
-constexpr int signed_bits(int lo, int hi) {
-  int n = 1;
-  while (lo < -(1 << (n - 1)) || hi > (1 << (n - 1)) - 1) ++n;
-  return n;
-}
-constexpr int kRsqrtExpBits = signed_bits(kRsqrtExpMin, kRsqrtExpMax);
 constexpr int kDispBits = std::bit_width(unsigned{hls::kMaxDisparities - 1});
-constexpr int kLutWidth = std::bit_width(hls::kRsqrtLutMax);
-constexpr std::uint32_t kLutDepth = hls::kRsqrtIndexEnd - hls::kRsqrtIndexMin;
+static_assert(hls::kCostNone == (1u << hls::kCostBits) - 1);
+static_assert(hls::kCensusBits == 48 && hls::kHammingBits == std::bit_width(unsigned{hls::kCensusBits}));
 
 std::string fixed_point_vh() {
   std::ostringstream o;
@@ -59,28 +43,13 @@ std::string fixed_point_vh() {
   integer("STEREO_MAX_DISPARITIES", hls::kMaxDisparities, "disparity units, 0 .. N-1");
   integer("STEREO_DISP_BITS", kDispBits, "bits of a whole disparity");
   integer("STEREO_SUBPIXEL_BITS", hls::kSubpixelBits, "disparity output in 2^-bits px");
-  integer("STEREO_SCORE_FRAC_BITS", hls::kScoreFracBits, "NCC scores in Q1.frac");
-  integer("STEREO_SCORE_ONE", hls::kScoreOne, "NCC 1.0");
-  integer("STEREO_THRESHOLD_SHIFT", hls::kThresholdShift, "8-bit register to Q1.frac shift");
-  integer("STEREO_SCORE_SHIFT", hls::kScoreShift, "unit score = cov * m >> this");
-  integer("STEREO_SCORE_BITS", 32, "unit scores: signed, most negative = no peak");
-  o << "// no candidate / no peak (kNoPeak)\nlocalparam logic signed [31:0] STEREO_NO_PEAK = "
-       "32'sh"
-    << std::hex << std::uppercase << static_cast<std::uint32_t>(hls::kNoPeak) << std::dec
-    << ";\n";
-  integer("STEREO_VARIANCE_BITS", kVarianceBits, "window variances, unsigned");
-  integer("STEREO_RSQRT_INDEX_BITS", hls::kRsqrtIndexBits, "normalized variance vn bits");
-  integer("STEREO_RSQRT_INDEX_MIN", hls::kRsqrtIndexMin, "first table index (vn)");
-  integer("STEREO_RSQRT_INDEX_END", hls::kRsqrtIndexEnd, "one past the last table index");
-  integer("STEREO_RSQRT_LUT_DEPTH", kLutDepth, "table entries");
-  integer("STEREO_RSQRT_LUT_WIDTH", kLutWidth, "table entry (mantissa) bits");
-  integer("STEREO_RSQRT_LUT_FRAC_BITS", hls::kRsqrtLutFracBits, "1/sqrt(v) ~ m * 2^-(this + j)");
-  integer("STEREO_RSQRT_EXP_MIN", kRsqrtExpMin, "smallest exponent j (v = 1)");
-  integer("STEREO_RSQRT_EXP_MAX", kRsqrtExpMax, "largest exponent j (v = 2^bits - 1)");
-  integer("STEREO_RSQRT_EXP_BITS", kRsqrtExpBits, "signed bits of the exponent");
-  integer("STEREO_NORM_SHIFT", kNormShift, "normalized_score shift = exponent + this");
-  integer("STEREO_TEXTURE_REL_SHIFT", hls::kTextureReliabilityShift, "texture reliability");
-  integer("STEREO_AMBIGUITY_REL_SHIFT", hls::kAmbiguityReliabilityShift, "ambiguity reliability");
+  integer("STEREO_CENSUS_RADIUS", hls::kCensusRadius, "census window (2r+1) x (2r+1)");
+  integer("STEREO_CENSUS_BITS", hls::kCensusBits, "census code bits (centre skipped)");
+  integer("STEREO_HAMMING_BITS", hls::kHammingBits, "Hamming distance of two codes, 0 .. 48");
+  integer("STEREO_COST_BITS", hls::kCostBits, "aggregated window cost");
+  integer("STEREO_COST_NONE", hls::kCostNone, "cost of \"no candidate\" (all ones)");
+  integer("STEREO_UNIQUENESS_SHIFT", hls::kUniquenessShift, "UNIQUENESS is in 2^-this");
+  integer("STEREO_RELIABILITY_SHIFT", hls::kReliabilityShift, "reliability = margin >> this");
   integer("STEREO_RECT_GRID_SHIFT", hls::kRectGridShift, "rectifier: a grid node every 2^this px");
   integer("STEREO_RECT_COORD_FRAC_BITS", hls::kRectCoordFracBits,
           "rectifier: int16 source coordinates in 2^-this px");
@@ -91,23 +60,12 @@ std::string fixed_point_vh() {
           "rectifier: line buffers per camera");
   o << "// output flags (hls::Flag)\n";
   flag("STEREO_FLAG_VALID", hls::kFlagValid);
-  flag("STEREO_FLAG_LOW_TEXTURE", hls::kFlagLowTexture);
+  flag("STEREO_FLAG_LR_MISMATCH", hls::kFlagLrMismatch);
   flag("STEREO_FLAG_AMBIGUOUS", hls::kFlagAmbiguous);
   flag("STEREO_FLAG_BORDER", hls::kFlagBorder);
   flag("STEREO_FLAG_RANGE_EDGE", hls::kFlagRangeEdge);
-  flag("STEREO_FLAG_LOW_SCORE", hls::kFlagLowScore);
   flag("STEREO_FLAG_TRUNCATED", hls::kFlagTruncated);
   o << "// verilator lint_on UNUSEDPARAM\n";
-  return o.str();
-}
-
-std::string rsqrt_memh() {
-  std::ostringstream o;
-  for (std::uint32_t vn = hls::kRsqrtIndexMin; vn < hls::kRsqrtIndexEnd; ++vn) {
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "%04x", static_cast<unsigned>(hls::kRsqrtLut[vn]));
-    o << hex << '\n';
-  }
   return o.str();
 }
 
@@ -128,7 +86,6 @@ int main(int argc, char** argv) {
     const std::filesystem::path dir = argv[1];
     std::filesystem::create_directories(dir);
     write_file(dir / "stereo_fixed_point.vh", fixed_point_vh());
-    write_file(dir / "stereo_rsqrt_lut.memh", rsqrt_memh());
   } catch (const std::exception& e) {
     std::cerr << "gen_hw_tables: " << e.what() << '\n';
     return 1;

@@ -20,8 +20,7 @@ if(NOT STEREOWALK_RTL)
 endif()
 # The engine's synthesis parameters: STEREOWALK_ENGINE_WIDTH/HEIGHT/UNITS (top CMakeLists.txt).
 set(_engine_params -GWidth=${STEREOWALK_ENGINE_WIDTH} -GHeight=${STEREOWALK_ENGINE_HEIGHT}
-    -GWindow=${STEREOWALK_WINDOW} -GNumUnits=${STEREOWALK_ENGINE_UNITS}
-    "-GLutFile=\"${STEREOWALK_HW_TABLES_DIR}/stereo_rsqrt_lut.memh\"")
+    -GWindow=${STEREOWALK_WINDOW} -GNumUnits=${STEREOWALK_ENGINE_UNITS})
 
 # The verilated engine (see stereowalk_verilated_library). Randomized X and reset values (the
 # harness seeds them) so that nothing depends on an uninitialized register.

@@ -3,8 +3,7 @@ include(GoogleTest)
 
 # -Wall: any lint warning fails the Verilator run (warnings are fatal). Randomized X and reset
 # values (seeded by the testbench), so that nothing depends on an uninitialized register.
-set(_rtl_verilator_args -Wall --x-assign unique --x-initial unique
-    "-GLutFile=\"${STEREOWALK_HW_TABLES_DIR}/stereo_rsqrt_lut.memh\"")
+set(_rtl_verilator_args -Wall --x-assign unique --x-initial unique)
 
 # The verilated model is a library of its own, compiled without the project's warning flags
 # (Verilator's runtime is not -Wextra clean) and included as a system library.
@@ -22,21 +21,27 @@ function(stereowalk_rtl_test name top)
   gtest_discover_tests(${name} TEST_PREFIX "rtl." DISCOVERY_TIMEOUT 60)
 endfunction()
 
-set(STEREOWALK_RTL_SOURCES_stereo_rsqrt
-  ${STEREOWALK_RTL_DIR}/stereo_rsqrt_rom.sv
-  ${STEREOWALK_RTL_DIR}/stereo_rsqrt.sv)
-set(STEREOWALK_RTL_ARGS_stereo_rsqrt -GSideBits=32)  # the testbench tags each input
-stereowalk_rtl_test(test_rsqrt stereo_rsqrt)
+# The stages one by one against the model's stage functions (random inputs, seed printed).
+set(STEREOWALK_RTL_SOURCES_stereo_census ${STEREOWALK_RTL_DIR}/stereo_census.sv)
+set(STEREOWALK_RTL_ARGS_stereo_census -GWidth=40)
+stereowalk_rtl_test(test_census stereo_census)
 
-set(STEREOWALK_RTL_SOURCES_stereo_pixel_finish
-  ${STEREOWALK_RTL_DIR}/stereo_rsqrt_rom.sv
-  ${STEREOWALK_RTL_DIR}/stereo_rsqrt.sv
-  ${STEREOWALK_RTL_DIR}/stereo_normalize_score.sv
-  ${STEREOWALK_RTL_DIR}/stereo_pixel_finish.sv)
+set(STEREOWALK_RTL_SOURCES_stereo_cost_unit ${STEREOWALK_RTL_DIR}/stereo_cost_unit.sv)
+set(STEREOWALK_RTL_ARGS_stereo_cost_unit -GWidth=40 -GWindow=${STEREOWALK_WINDOW})
+stereowalk_rtl_test(test_cost_unit stereo_cost_unit)
+target_compile_definitions(test_cost_unit PRIVATE STEREOWALK_TB_WINDOW=${STEREOWALK_WINDOW})
+
+set(STEREOWALK_RTL_SOURCES_stereo_min_search ${STEREOWALK_RTL_DIR}/stereo_min_search.sv)
+set(STEREOWALK_RTL_ARGS_stereo_min_search -GUserBits=16)  # the testbench tags each input
+stereowalk_rtl_test(test_min_search stereo_min_search)
+
+set(STEREOWALK_RTL_SOURCES_stereo_lr_check ${STEREOWALK_RTL_DIR}/stereo_lr_check.sv)
+set(STEREOWALK_RTL_ARGS_stereo_lr_check -GDataBits=16)  # the testbench tags each entry
+stereowalk_rtl_test(test_lr_check stereo_lr_check)
+
+set(STEREOWALK_RTL_SOURCES_stereo_pixel_finish ${STEREOWALK_RTL_DIR}/stereo_pixel_finish.sv)
 set(STEREOWALK_RTL_ARGS_stereo_pixel_finish -GUserBits=16)  # the testbench tags each pixel
-stereowalk_rtl_test(test_pixel_finish stereo_pixel_finish stereowalk_io)
-target_compile_definitions(test_pixel_finish PRIVATE
-  STEREOWALK_TEST_DATA="${STEREOWALK_TEST_DATA}")
+stereowalk_rtl_test(test_pixel_finish stereo_pixel_finish)
 
 # Verilator -Wall and Yosys synthesis over rtl/, on this build's generated include and table.
 add_test(NAME rtl.lint COMMAND ${PROJECT_SOURCE_DIR}/scripts/lint.sh ${STEREOWALK_HW_TABLES_DIR})
@@ -44,20 +49,18 @@ add_test(NAME rtl.lint COMMAND ${PROJECT_SOURCE_DIR}/scripts/lint.sh ${STEREOWAL
 # the 80 s of lint then overlap the many short tests instead of trailing them.
 set_tests_properties(rtl.lint PROPERTIES COST 80)
 
-# The datapath (camera input and core) against compute_disparity, at a small frame size for
-# speed, with all 64 units and with 16 (four passes per pixel).
+# The datapath (camera input and core) against compute_disparity, at small frame sizes for
+# speed (the 64-unit engine; NumUnits is fixed at 64).
 set(STEREOWALK_RTL_CORE_SOURCES
-  ${STEREOWALK_RTL_DIR}/stereo_rsqrt_rom.sv
-  ${STEREOWALK_RTL_DIR}/stereo_rsqrt.sv
-  ${STEREOWALK_RTL_DIR}/stereo_normalize_score.sv
-  ${STEREOWALK_RTL_DIR}/stereo_pixel_finish.sv
   ${STEREOWALK_RTL_DIR}/stereo_input_sync.sv
+  ${STEREOWALK_RTL_DIR}/stereo_census.sv
   ${STEREOWALK_RTL_DIR}/stereo_line_delay.sv
-  ${STEREOWALK_RTL_DIR}/stereo_window_sums.sv
-  ${STEREOWALK_RTL_DIR}/stereo_match_unit.sv
-  ${STEREOWALK_RTL_DIR}/stereo_peak_search.sv
+  ${STEREOWALK_RTL_DIR}/stereo_cost_unit.sv
+  ${STEREOWALK_RTL_DIR}/stereo_min_search.sv
+  ${STEREOWALK_RTL_DIR}/stereo_lr_check.sv
+  ${STEREOWALK_RTL_DIR}/stereo_pixel_finish.sv
   ${STEREOWALK_RTL_DIR}/stereo_core.sv)
-function(stereowalk_rtl_core_test name width height units)
+function(stereowalk_rtl_core_test name width height)
   stereowalk_verilated_library(${name}_model -O1)  # small frames: compile time over speed
   verilate(${name}_model
     PREFIX Vtb_stereo_core
@@ -66,17 +69,16 @@ function(stereowalk_rtl_core_test name width height units)
             ${CMAKE_CURRENT_SOURCE_DIR}/tb_stereo_core.sv
     INCLUDE_DIRS ${STEREOWALK_HW_TABLES_DIR}
     VERILATOR_ARGS ${_rtl_verilator_args} -GWidth=${width} -GHeight=${height}
-                   -GWindow=${STEREOWALK_WINDOW} -GNumUnits=${units})
+                   -GWindow=${STEREOWALK_WINDOW})
   add_executable(${name} test_core.cpp)
   target_link_libraries(${name} PRIVATE ${name}_model stereowalk_hls GTest::gtest_main
     stereowalk_test_warnings)
   target_compile_definitions(${name} PRIVATE STEREOWALK_TB_WIDTH=${width}
-    STEREOWALK_TB_HEIGHT=${height} STEREOWALK_TB_WINDOW=${STEREOWALK_WINDOW}
-    STEREOWALK_TB_UNITS=${units})
+    STEREOWALK_TB_HEIGHT=${height} STEREOWALK_TB_WINDOW=${STEREOWALK_WINDOW})
   gtest_discover_tests(${name} TEST_PREFIX "rtl.${name}." DISCOVERY_TIMEOUT 60)
 endfunction()
-stereowalk_rtl_core_test(test_core_u64 64 24 64)
-stereowalk_rtl_core_test(test_core_u16 64 24 16)
+stereowalk_rtl_core_test(test_core 72 26)
+stereowalk_rtl_core_test(test_core_wide 120 20)
 
 # ---- The 8051 bus interface and the generated register block (test_mcu_regs) -------------------
 # stereo_regs.sv is generated by regmap/ into the RTL's generated directory.
@@ -116,9 +118,7 @@ endforeach()
 # stereo_rectifier on its own at 64x40 with the default band (16 line buffers) and with 8, and
 # at the engine's 352x288, against hls::rectify; the sizes are -G parameters and STEREOWALK_TB_*
 # definitions of one testbench.
-# (No LutFile: the module has no rsqrt table.)
 set(_rtl_rectifier_args ${_rtl_verilator_args})
-list(FILTER _rtl_rectifier_args EXCLUDE REGEX "^-GLutFile=")
 function(stereowalk_rtl_rectifier_test name width height band)
   stereowalk_verilated_library(${name}_model -O1)  # small frames: compile time over speed
   verilate(${name}_model

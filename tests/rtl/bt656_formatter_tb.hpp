@@ -148,9 +148,9 @@ class Bench {
     m.mode_i = static_cast<std::uint8_t>(rng_() & 3);
     m.disp_min_i = static_cast<std::uint8_t>(rng_() & 63);
     m.disp_max_i = static_cast<std::uint8_t>(rng_() & 63);
-    m.texture_min_i = static_cast<std::uint8_t>(rng_());
-    m.score_min_i = static_cast<std::uint8_t>(rng_());
-    m.ambiguity_min_i = static_cast<std::uint8_t>(rng_());
+    m.disp_offset_i = static_cast<std::uint8_t>(rng_() & 63);
+    m.uniqueness_i = static_cast<std::uint8_t>(rng_());
+    m.lr_max_diff_i = static_cast<std::uint8_t>(rng_() & 63);
     m.reliability_min_i = static_cast<std::uint8_t>(rng_());
   }
   void start(const video::FrameHeader& h) {
@@ -161,9 +161,9 @@ class Bench {
     m.mode_i = h.mode;
     m.disp_min_i = h.params.disp_min;
     m.disp_max_i = h.params.disp_max;
-    m.texture_min_i = h.params.texture_min;
-    m.score_min_i = h.params.score_min;
-    m.ambiguity_min_i = h.params.ambiguity_min;
+    m.disp_offset_i = h.params.disp_offset;
+    m.uniqueness_i = h.params.uniqueness;
+    m.lr_max_diff_i = h.params.lr_max_diff;
     m.reliability_min_i = h.params.reliability_min;
   }
   void result(std::uint32_t r) {

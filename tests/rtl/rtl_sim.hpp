@@ -24,16 +24,6 @@ constexpr int sign_extend(std::uint32_t value, int bits) {
                                 : static_cast<int>(v);
 }
 
-// Bits of the rsqrt exponent port (STEREO_RSQRT_EXP_BITS): two's complement of the model's
-// exponent range, for variances 1 .. 2^30 - 1.
-constexpr int rsqrt_exponent_bits() {
-  const int lo = stereowalk::hls::rsqrt(1).exponent;
-  const int hi = stereowalk::hls::rsqrt((1u << 30) - 1).exponent;
-  int n = 1;
-  while (lo < -(1 << (n - 1)) || hi > (1 << (n - 1)) - 1) ++n;
-  return n;
-}
-
 using stereowalk::test::test_seed;
 
 // Owns the context and the model; clock() is one rising edge (inputs set before it are sampled

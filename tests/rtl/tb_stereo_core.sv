@@ -4,9 +4,8 @@
 module tb_stereo_core #(
   parameter integer Width = 64,
   parameter integer Height = 24,
-  parameter integer Window = 7,
-  parameter integer NumUnits = 64,
-  parameter LutFile = "stereo_rsqrt_lut.memh"
+  parameter integer Window = 9,
+  parameter integer NumUnits = 64
 ) (
   input  logic        clk_i,
   input  logic        rst_ni,
@@ -19,11 +18,11 @@ module tb_stereo_core #(
   input  logic [7:0]  cam_right_i,
   output logic        cam_ready_o,
   input  logic [1:0]  mode_i,
+  input  logic [5:0]  disp_offset_i,
   input  logic [5:0]  disp_min_i,
   input  logic [5:0]  disp_max_i,
-  input  logic [7:0]  texture_min_i,
-  input  logic [7:0]  score_min_i,
-  input  logic [7:0]  ambiguity_min_i,
+  input  logic [7:0]  uniqueness_i,
+  input  logic [5:0]  lr_max_diff_i,
   input  logic [7:0]  reliability_min_i,
   output logic        frame_start_o,
   output logic        flush_o,
@@ -32,8 +31,8 @@ module tb_stereo_core #(
   output logic        result_valid_o,
   output logic [25:0] result_o
 );
-  localparam integer Passes = 64 / NumUnits;
-  localparam integer PassBits = (Passes > 1) ? $clog2(Passes) : 1;
+  localparam integer Passes = 1;
+  localparam integer PassBits = 1;
   localparam integer XBits = $clog2(Width + 1);
   localparam integer YBits = $clog2(Height);
 
@@ -83,8 +82,7 @@ module tb_stereo_core #(
     .Width   (Width),
     .Height  (Height),
     .Window  (Window),
-    .NumUnits(NumUnits),
-    .LutFile (LutFile)
+    .NumUnits(NumUnits)
   ) u_core (
     .clk_i            (clk_i),
     .rst_ni           (rst_ni),
@@ -92,24 +90,21 @@ module tb_stereo_core #(
     .el_valid_i       (el_valid),
     .el_x_i           (el_x),
     .el_y_i           (el_y),
-    .el_pass_i        (el_pass),
-    .el_first_pass_i  (el_first_pass),
-    .el_last_pass_i   (el_last_pass),
     .el_tag_i         (el_tag),
     .el_left_i        (el_left),
     .el_right_i       (el_right),
     .params_write_i   (frame_start_o),
     .mode_i           (mode_i),
+    .disp_offset_i    (disp_offset_i),
     .disp_min_i       (disp_min_i),
     .disp_max_i       (disp_max_i),
-    .texture_min_i    (texture_min_i),
-    .score_min_i      (score_min_i),
-    .ambiguity_min_i  (ambiguity_min_i),
+    .uniqueness_i     (uniqueness_i),
+    .lr_max_diff_i    (lr_max_diff_i),
     .reliability_min_i(reliability_min_i),
     .result_valid_o   (result_valid_o),
     .result_o         (result_o)
   );
 
   logic unused_tb;
-  assign unused_tb = frame_done;
+  assign unused_tb = ^{frame_done, el_pass, el_first_pass, el_last_pass};
 endmodule

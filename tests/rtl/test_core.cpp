@@ -24,8 +24,8 @@ using Image = stereowalk::Plane<std::uint8_t>;
 constexpr int kWidth = STEREOWALK_TB_WIDTH;
 constexpr int kHeight = STEREOWALK_TB_HEIGHT;
 constexpr int kWindow = STEREOWALK_TB_WINDOW;
-constexpr int kUnits = STEREOWALK_TB_UNITS;
-constexpr int kPasses = hls::kMaxDisparities / kUnits;
+constexpr int kPasses = 1;
+constexpr int kReach = hls::window_reach(kWindow);
 
 struct Pair {
   Image left{kWidth, kHeight};
@@ -78,13 +78,17 @@ Pair noise_pair(std::mt19937_64& rng) {
   return p;
 }
 
+// Any legal set for the frame size: lo = DISP_OFFSET + DISP_MIN <= width - 2q - 3.
 hls::EngineParams random_params(std::mt19937_64& rng) {
   hls::EngineParams p = hls::EngineParams::defaults();
-  p.disp_min = static_cast<std::uint8_t>(rng() % 20);
+  const int lo_max = kWidth - 2 * kReach - 3;
+  do {
+    p.disp_offset = static_cast<std::uint8_t>(rng() % 3 == 0 ? 0 : rng() % 64);
+    p.disp_min = static_cast<std::uint8_t>(rng() % 20);
+  } while (p.disp_offset + p.disp_min > lo_max);
   p.disp_max = static_cast<std::uint8_t>(std::min<unsigned>(63, p.disp_min + 2 + rng() % 62));
-  p.texture_min = static_cast<std::uint8_t>(rng() % 8);
-  p.score_min = static_cast<std::uint8_t>(rng() % 256);
-  p.ambiguity_min = static_cast<std::uint8_t>(rng() % 64);
+  p.uniqueness = static_cast<std::uint8_t>(rng() % 2 ? rng() % 64 : rng() % 256);
+  p.lr_max_diff = static_cast<std::uint8_t>(rng() % 3 == 0 ? 63 : rng() % 4);
   p.reliability_min = static_cast<std::uint8_t>(rng() % 64);
   return p;
 }
@@ -118,11 +122,11 @@ class CoreBench {
 
   void set_params(const hls::EngineParams& p, int mode = 0) {
     top_->mode_i = static_cast<std::uint8_t>(mode);
+    top_->disp_offset_i = p.disp_offset;
     top_->disp_min_i = p.disp_min;
     top_->disp_max_i = p.disp_max;
-    top_->texture_min_i = p.texture_min;
-    top_->score_min_i = p.score_min;
-    top_->ambiguity_min_i = p.ambiguity_min;
+    top_->uniqueness_i = p.uniqueness;
+    top_->lr_max_diff_i = p.lr_max_diff;
     top_->reliability_min_i = p.reliability_min;
   }
 
@@ -200,7 +204,7 @@ class CoreBench {
 int compare(const std::vector<Result>& got, const Pair& f, const hls::EngineParams& params,
             const char* what) {
   const hls::DisparityFrame want = hls::compute_disparity(f.left, f.right, params, kWindow);
-  const int r = kWindow / 2;
+  const int r = kReach;
   const std::size_t expected = static_cast<std::size_t>(kWidth - 2 * r) * (kHeight - 2 * r);
   EXPECT_EQ(got.size(), expected) << what;
   int mismatches = 0;
@@ -271,7 +275,7 @@ TEST(RtlCore, BackToBackFramesKeepTheirParameters) {
   }
   bench.drain();
   const std::vector<Result> all = bench.take_results();
-  const std::size_t per = static_cast<std::size_t>(kWidth - kWindow + 1) * (kHeight - kWindow + 1);
+  const std::size_t per = static_cast<std::size_t>(kWidth - 2 * kReach) * (kHeight - 2 * kReach);
   ASSERT_EQ(all.size(), 3 * per);
   for (int k = 0; k < 3; ++k) {
     const std::vector<Result> one(all.begin() + static_cast<std::ptrdiff_t>(k * per),

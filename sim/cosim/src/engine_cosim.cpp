@@ -34,8 +34,8 @@ std::vector<ScheduledWrite> parameter_writes(const hls::EngineParams& p, int mod
     return ScheduledWrite{frame, pixel, f.address, static_cast<std::uint8_t>(v << f.lsb)};
   };
   return {w(rm::kDispMin, p.disp_min),           w(rm::kDispMax, p.disp_max),
-          w(rm::kTextureMin, p.texture_min),     w(rm::kScoreMin, p.score_min),
-          w(rm::kAmbiguityMin, p.ambiguity_min), w(rm::kReliabilityMin, p.reliability_min),
+          w(rm::kDispOffset, p.disp_offset),     w(rm::kUniqueness, p.uniqueness),
+          w(rm::kLrMaxDiff, p.lr_max_diff),      w(rm::kReliabilityMin, p.reliability_min),
           w(rm::kOutputMode, static_cast<unsigned>(mode))};
 }
 
