@@ -3,20 +3,20 @@
 # size, verilates the gate-level netlist and runs tests/rtl/test_core.cpp against it: checks
 # that Yosys reads the RTL as Verilator does (bit-exact with the model after synthesis too).
 # Slow (minutes), so not part of ctest.
-# Usage: scripts/check_netlist.sh [GENERATED_DIR] [WIDTH HEIGHT UNITS]
+# Usage: scripts/check_netlist.sh [GENERATED_DIR] [WIDTH HEIGHT]   (64 units, the only build)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-width=${2:-32}
-height=${3:-14}
-units=${4:-8}
+width=${2:-40}
+height=${3:-20}
+units=64
 # shellcheck source=scripts/rtl_generated.sh
 . "$root/scripts/rtl_generated.sh"
 gen=$(rtl_generated_dir "$root" check_netlist "${1:-}")
-window=$(sed -n 's/^STEREOWALK_WINDOW:STRING=//p' "$gen/../../CMakeCache.txt" 2>/dev/null || echo 7)
+window=$(sed -n 's/^STEREOWALK_WINDOW:STRING=//p' "$gen/../../CMakeCache.txt" 2>/dev/null || echo 9)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-core=(stereo_rsqrt_rom stereo_rsqrt stereo_normalize_score stereo_pixel_finish stereo_input_sync
-      stereo_line_delay stereo_window_sums stereo_match_unit stereo_peak_search stereo_core)
+core=(stereo_input_sync stereo_census stereo_line_delay stereo_cost_unit stereo_min_search
+      stereo_lr_check stereo_pixel_finish stereo_core)
 sources=()
 for m in "${core[@]}"; do sources+=("$root/rtl/$m.sv"); done
 sources+=("$root/tests/rtl/tb_stereo_core.sv")

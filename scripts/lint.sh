@@ -5,7 +5,7 @@
 # stereo_mcu_bus, the engine and the rectifier (also on its own) at reduced sizes. Exits
 # non-zero on any warning or error of either tool.
 # Usage: scripts/lint.sh [GENERATED_DIR]
-#   GENERATED_DIR holds stereo_fixed_point.vh, stereo_rsqrt_lut.memh, stereo_regs.vh and
+#   GENERATED_DIR holds stereo_fixed_point.vh, stereo_regs.vh and
 #   stereo_regs.sv (the build's rtl/generated; default build/release/rtl/generated, configured
 #   and generated if missing).
 set -euo pipefail
@@ -26,14 +26,13 @@ for src in "${sources[@]}"; do
   fi
 done
 
-# Yosys reads $readmemh paths relative to its working directory: run it in the generated dir.
 # The whole engine is synthesized at a reduced size (the full one is scripts/synth.sh's job).
 synth_tops=(stereo_pixel_finish stereo_regs stereo_mcu_bus stereo_engine stereo_rectifier)
 script="read_verilog -sv -I$gen ${sources[*]}; design -save read"
 for top in "${synth_tops[@]}"; do
   script+="; design -load read"
   if [ "$top" = stereo_engine ]; then
-    script+="; chparam -set Width 24 -set Height 24 -set NumUnits 2 -set FifoDepth 16"
+    script+="; chparam -set Width 24 -set Height 24 -set FifoDepth 16"
     script+=" -set BandRows 8 stereo_engine"  # the rectifier needs a grid row (16 lines)
   fi
   if [ "$top" = stereo_rectifier ]; then

@@ -115,10 +115,9 @@ TEST(EngineCosim, MiddleburyPairsBitExact) {
   cosim::EngineCosim sim(o);
   // Tsukuba with the defaults, the others with the dense operating point.
   hls::EngineParams dense = hls::EngineParams::defaults();
-  dense.score_min = 64;
-  dense.ambiguity_min = 4;
+  dense.uniqueness = 10;
+  dense.lr_max_diff = 2;
   dense.reliability_min = 0;
-  dense.texture_min = 2;
   auto writes = cosim::parameter_writes(dense, 0, 1, 100);
   expect_clean(sim.run(frames, writes), "middlebury");
 }
@@ -169,7 +168,7 @@ TEST(EngineCosim, ParameterChangeInMidFrameTakesEffectAtTheNextFrame) {
   hls::EngineParams p = hls::EngineParams::defaults();
   p.disp_min = 5;
   p.disp_max = 40;
-  p.score_min = 90;
+  p.uniqueness = 90;
   const int mid = kGeometry.width * kGeometry.height / 2;
   const auto frame = rendered(seed);
   const auto report = sim.run({frame, frame}, cosim::parameter_writes(p, 0, 0, mid));
@@ -194,11 +193,11 @@ TEST(EngineCosim, ParameterHoldTakesTheSetWhole) {
   hls::EngineParams p = hls::EngineParams::defaults();
   p.disp_min = 20;
   p.disp_max = 60;
-  p.texture_min = 9;
+  p.lr_max_diff = 9;
   std::vector<cosim::ScheduledWrite> writes = {{0, 5, rm::kCtrlEnable.address, hold},
                                                {0, 6, rm::kDispMax.address, 21},
                                                {1, 7, rm::kDispMin.address, 20},
-                                               {1, 8, rm::kTextureMin.address, 9},
+                                               {1, 8, rm::kLrMaxDiff.address, 9},
                                                {2, 9, rm::kDispMax.address, 60},
                                                {2, 100, rm::kCtrlEnable.address, enable}};
   const auto report = sim.run({frame, frame, frame, frame}, writes);
@@ -212,6 +211,35 @@ TEST(EngineCosim, ParameterHoldTakesTheSetWhole) {
 
 // An inconsistent set (DISP_MAX < DISP_MIN + 2) is refused at the frame start: the frame keeps
 // the previous set and STATUS.PARAMS_REJECTED goes up. Then the other output modes.
+// DISP_OFFSET moves the 64 searched levels: an offset with a narrow range (the right image
+// shifted further than 63 px in places), then the widest offset with the full range, frames back
+// to back and the camera stalling.
+TEST(EngineCosim, DisparityOffsetAndNarrowRangeBitExact) {
+  const std::uint64_t seed = test_seed(48);
+  cosim::CosimOptions o;
+  o.seed = seed;
+  o.stall_prob = 0.1;
+  cosim::EngineCosim sim(o);
+  hls::EngineParams narrow = hls::EngineParams::defaults();
+  narrow.disp_offset = 20;
+  narrow.disp_min = 3;
+  narrow.disp_max = 9;
+  narrow.lr_max_diff = 0;
+  hls::EngineParams wide = hls::EngineParams::defaults();
+  wide.disp_offset = 63;
+  wide.disp_min = 0;
+  wide.disp_max = 63;
+  wide.uniqueness = 200;
+  auto writes = cosim::parameter_writes(narrow, 0, 0, 10);
+  const auto more = cosim::parameter_writes(wide, 0, 1, 10);
+  writes.insert(writes.end(), more.begin(), more.end());
+  const auto report = sim.run({rendered(seed), rendered(seed + 1), rendered(seed + 2)}, writes);
+  expect_clean(report, "offset");
+  ASSERT_EQ(report.frames.size(), 3u);
+  EXPECT_EQ(report.frames[1].frame.header.params, narrow);
+  EXPECT_EQ(report.frames[2].frame.header.params, wide);
+}
+
 TEST(EngineCosim, RejectedParametersAndOutputModes) {
   const std::uint64_t seed = test_seed(46);
   cosim::CosimOptions o;
