@@ -49,10 +49,8 @@ module stereo_cost_unit (
   output logic [CostBits-1:0] cost_o;
 
   function automatic logic [HB-1:0] popcount(input logic [CB-1:0] v);
-    logic [HB-1:0] n;
-    n = '0;
-    for (int i = 0; i < CB; i++) n = n + HB'(v[i]);
-    return n;
+    popcount = '0;
+    for (int i = 0; i < CB; i++) popcount = popcount + HB'(v[i]);
   endfunction
 
   // ---- Stage A: Hamming distances, column RAM read ------------------------------------------

@@ -50,27 +50,27 @@ module stereo_min_search (
   logic [CostBits-1:0] best_d;
   logic [UB-1:0]       best_u_d;
 
-  always_comb begin : best_tree
-    logic [NumUnits-1:0][CostBits-1:0] c;
-    logic [NumUnits-1:0][UB-1:0]       u;
-    for (int i = 0; i < NumUnits; i++) begin
-      c[i] = costs_i[i*CostBits+:CostBits];
-      u[i] = UB'(i);
-    end
-    // Level by level, pairs (2i, 2i+1) into i: the right one only when strictly lower.
+  // The trees work in place on flat vectors: level n merges pairs (2i, 2i+1) into i, the right
+  // one only when strictly lower.
+  logic [NumUnits*CostBits-1:0] bt_c;
+  logic [NumUnits*UB-1:0]       bt_u;
+
+  always_comb begin
+    bt_c = costs_i;
+    for (int i = 0; i < NumUnits; i++) bt_u[i*UB+:UB] = UB'(i);
     for (int n = NumUnits / 2; n >= 1; n = n / 2) begin
       for (int i = 0; i < n; i++) begin
-        if (c[2*i+1] < c[2*i]) begin
-          c[i] = c[2*i+1];
-          u[i] = u[2*i+1];
+        if (bt_c[(2*i+1)*CostBits+:CostBits] < bt_c[2*i*CostBits+:CostBits]) begin
+          bt_c[i*CostBits+:CostBits] = bt_c[(2*i+1)*CostBits+:CostBits];
+          bt_u[i*UB+:UB]             = bt_u[(2*i+1)*UB+:UB];
         end else begin
-          c[i] = c[2*i];
-          u[i] = u[2*i];
+          bt_c[i*CostBits+:CostBits] = bt_c[2*i*CostBits+:CostBits];
+          bt_u[i*UB+:UB]             = bt_u[2*i*UB+:UB];
         end
       end
     end
-    best_d   = c[0];
-    best_u_d = u[0];
+    best_d   = bt_c[CostBits-1:0];
+    best_u_d = bt_u[UB-1:0];
   end
 
   logic                         valid1_q;
@@ -96,22 +96,31 @@ module stereo_min_search (
   logic [CostBits-1:0] minus_d;
   logic [CostBits-1:0] plus_d;
 
-  always_comb begin : second_tree
-    logic [NumUnits-1:0][CostBits-1:0] c;
+  logic [NumUnits*CostBits-1:0] st_c;
+  logic [UB:0]                  bu1;  // the best unit, one bit wider: best + 1 does not wrap
+  assign bu1 = {1'b0, best_u1_q};
+
+  always_comb begin
+    st_c = costs1_q;
     for (int i = 0; i < NumUnits; i++) begin
-      c[i] = costs1_q[i*CostBits+:CostBits];
       // |i - best| <= 1: not a second candidate.
-      if (i == int'(best_u1_q) || i + 1 == int'(best_u1_q) || i == int'(best_u1_q) + 1) c[i] = None;
+      if ((UB + 1)'(i) == bu1 || (UB + 1)'(i + 1) == bu1 || (UB + 1)'(i) == bu1 + 1'b1)
+        st_c[i*CostBits+:CostBits] = None;
     end
     for (int n = NumUnits / 2; n >= 1; n = n / 2) begin
-      for (int i = 0; i < n; i++) c[i] = (c[2*i+1] < c[2*i]) ? c[2*i+1] : c[2*i];
+      for (int i = 0; i < n; i++) begin
+        if (st_c[(2*i+1)*CostBits+:CostBits] < st_c[2*i*CostBits+:CostBits])
+          st_c[i*CostBits+:CostBits] = st_c[(2*i+1)*CostBits+:CostBits];
+        else
+          st_c[i*CostBits+:CostBits] = st_c[2*i*CostBits+:CostBits];
+      end
     end
-    second_d = c[0];
+    second_d = st_c[CostBits-1:0];
     minus_d = None;
     plus_d  = None;
     for (int i = 0; i < NumUnits; i++) begin
-      if (i + 1 == int'(best_u1_q)) minus_d = costs1_q[i*CostBits+:CostBits];
-      if (i == int'(best_u1_q) + 1) plus_d = costs1_q[i*CostBits+:CostBits];
+      if ((UB + 1)'(i + 1) == bu1) minus_d = costs1_q[i*CostBits+:CostBits];
+      if ((UB + 1)'(i) == bu1 + 1'b1) plus_d = costs1_q[i*CostBits+:CostBits];
     end
   end
 
