@@ -133,9 +133,9 @@ void run_match(const MatchOptions& o) {
   std::optional<double> stereobm_ms;
   if (o.repeat > 1) {
     // OpenCV's StereoBM on the same images and range, same window, same number of runs.
+    const SearchedRange range = searched_range(config.params);
     eval::StereoBmRunner bm(left.width(), left.height(),
-                            {config.params.disp_min,
-                             config.params.disp_max - config.params.disp_min + 1, config.window});
+                            {range.min, range.max - range.min + 1, config.window});
     stereobm_ms = median_ms(o.repeat, [&] { bm.compute(left, right); });
   }
 
@@ -146,10 +146,9 @@ void run_match(const MatchOptions& o) {
   const double valid_fraction = double(valid) / double(disparity.size());
   // How many pixels carry each flag: why pixels were rejected.
   const std::pair<const char*, std::uint8_t> flag_names[] = {
-      {"valid", hls::kFlagValid},           {"low_texture", hls::kFlagLowTexture},
+      {"valid", hls::kFlagValid},           {"lr_mismatch", hls::kFlagLrMismatch},
       {"ambiguous", hls::kFlagAmbiguous},   {"border", hls::kFlagBorder},
-      {"range_edge", hls::kFlagRangeEdge},  {"low_score", hls::kFlagLowScore},
-      {"truncated", hls::kFlagTruncated}};
+      {"range_edge", hls::kFlagRangeEdge},  {"truncated", hls::kFlagTruncated}};
   nlohmann::json flag_counts = nlohmann::json::object();
   for (const auto& [name, bit] : flag_names) {
     long n = 0;
@@ -194,7 +193,9 @@ void run_match(const MatchOptions& o) {
   outputs.commit();
 
   std::optional<eval::DisparityMetrics> m;
-  if (truth) m = eval::evaluate_disparity(disparity, *truth, {}, config.params.disp_max);
+  if (truth)
+    m = eval::evaluate_disparity(disparity, *truth, {},
+                                 static_cast<float>(searched_range(config.params).max));
 
   if (o.json) {
     nlohmann::json j = {{"width", left.width()},

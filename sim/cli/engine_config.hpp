@@ -12,9 +12,18 @@ struct EngineConfig {
   int window = hls::kDefaultWindow;
 };
 
-// {"disp_min": 0, "disp_max": 63, "texture_min": 3, "score_min": 128, "ambiguity_min": 16,
-//  "reliability_min": 16, "window": 7}: any subset; keys are the register names of
-// regmap/stereo_regs.toml in lower case. Throws InputError naming the file, key and problem.
+// {"disp_offset": 0, "disp_min": 0, "disp_max": 63, "uniqueness": 26, "lr_max_diff": 1,
+//  "reliability_min": 8, "window": 9}: any subset; keys are the register names of
+// regmap/stereo_regs.toml in lower case (hls::kEngineParamFields). Throws InputError naming the file, key and problem.
 EngineConfig load_engine_config(const std::filesystem::path& path);
+
+// The disparities the engine searches with these parameters (DISP_MIN..DISP_MAX). The one place
+// that says so: scoring against ground truth counts only true disparities up to `max` (what the
+// engine can reach), the OpenCV baselines start at `min`, the colour maps end at `max`.
+struct SearchedRange {
+  int min = 0;
+  int max = 0;
+};
+SearchedRange searched_range(const hls::EngineParams& params);
 
 }  // namespace stereowalk::cli
