@@ -22,9 +22,9 @@
 // flush_i empties the FIFO and drops the frame in progress and the pending one; a
 // frame_start_i and a result in the same clock are kept (they belong to the new frame).
 // busy_o: a frame is being sent or pending. Parameters: Width, Height up to 16383 (the header's
-// 14-bit fields), odd Window (5..11), 2 (3 + Window / 2) below either, FifoDepth a power of two. The count of
-// results still to discard saturates at eight frames' worth or more (never reached: the engine
-// cannot start frames that much faster than they are sent).
+// 14-bit fields), odd Window (5..11) with 2 (3 + Window / 2) below either, FifoDepth a power
+// of two. The count of results still to discard saturates at eight frames' worth or more
+// (never reached: the engine cannot start frames that much faster than they are sent).
 module stereo_bt656_formatter (
   clk_i,
   rst_ni,

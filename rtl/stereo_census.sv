@@ -31,7 +31,7 @@ module stereo_census (
   input  logic [7:0]          pix_i;
   output logic [CB-1:0]       code_o;
 
-  // ---- Column RAM: rows y-6 .. y-1 of each column, oldest in the top byte ---------------------
+  // ---- Column RAM: rows y-6 .. y-1 of each column, row y-6+k in bits [8k +: 8] ---------------
   logic [RowBits-1:0]  mem [Width];
   logic [RowBits-1:0]  rows1_q;
   logic [AddrBits-1:0] x1_q;
@@ -49,17 +49,17 @@ module stereo_census (
       x1_q    <= x_i;
       pix1_q  <= pix_i;
     end
-    if (valid1_q) mem[x1_q] <= {rows1_q[RowBits-9:0], pix1_q};
+    if (valid1_q) mem[x1_q] <= {pix1_q, rows1_q[RowBits-1:8]};
   end
 
-  // ---- Window: Side columns, win_q[c][r] is column x - (Side-1) + c, row y - (Side-1) + r --------
-  logic [7:0] win_q [Side][Side];
+  // ---- Window: Side columns; win_q[c] is column x - (Side-1) + c, its row y - (Side-1) + r in
+  // bits [8r +: 8] (one packed word per column: Yosys takes no unpacked sub-array assignment).
+  logic [8*Side-1:0] win_q [Side];
 
   always_ff @(posedge clk_i) begin
     if (valid1_q) begin
       for (int c = 0; c < Side - 1; c++) win_q[c] <= win_q[c+1];
-      for (int r = 0; r < Side - 1; r++) win_q[Side-1][r] <= rows1_q[RowBits-1-8*r -: 8];
-      win_q[Side-1][Side-1] <= pix1_q;
+      win_q[Side-1] <= {pix1_q, rows1_q};
     end
   end
 
@@ -72,8 +72,10 @@ module stereo_census (
     code_d = '0;
     for (int r = 0; r < Side; r++) begin
       for (int c = 0; c < Side; c++) begin
-        if (Side * r + c < Side * Rad + Rad) code_d[Side*r+c] = win_q[c][r] > win_q[Rad][Rad];
-        if (Side * r + c > Side * Rad + Rad) code_d[Side*r+c-1] = win_q[c][r] > win_q[Rad][Rad];
+        if (Side * r + c < Side * Rad + Rad)
+          code_d[Side*r+c] = win_q[c][8*r+:8] > win_q[Rad][8*Rad+:8];
+        if (Side * r + c > Side * Rad + Rad)
+          code_d[Side*r+c-1] = win_q[c][8*r+:8] > win_q[Rad][8*Rad+:8];
       end
     end
   end

@@ -10,12 +10,12 @@
 // pixel t - u:
 //   slot'[0] = (cost_0, 0)        slot'[u] = cost_u < slot[u-1].cost ? (cost_u, u) : slot[u-1]
 // so the lower unit wins ties, and a right pixel is complete once it has left slot 63 (no
-// unit above 63). Completed units enter a 63-deep history: after step s, view[k] (slot 63,
-// then the history) is the right best unit of pixel s - 63 - k, after step t + 63 of t - k.
-// A left entry pushed at step t leaves the 64-deep delay at step t + 64 with view[best_u]: the
-// right view's best at t - best_u, which is complete (its last unit came from pixel
-// t - best_u + 63 at the latest). Rows need no care: a unit whose right pixel lies in another
-// row is outside the left pixel's range (d <= x - q), so it never enters a slot.
+// unit above 63). Completed units enter a 63-deep history: after step s, right_view[k] (slot
+// 63, then the history) is the right best unit of pixel s - 63 - k. A left entry pushed at step
+// t leaves the 64-deep delay at step t + 64, when right_view[best_u] is the right view's best
+// at t - best_u, complete (its last unit came from pixel t - best_u + 63 at the latest). Rows
+// need no care: a unit whose right pixel lies in another row is outside the left pixel's range
+// (d <= x - q), so it never enters a slot.
 //
 // Outputs register the leaving entry: 1 rising edge after its step. flush_i empties the delay.
 // The chain and history are data (no reset): every slot is written with a pixel's first unit
@@ -55,7 +55,7 @@ module stereo_lr_check (
   logic [CostBits-1:0] slot_cost_q [NumUnits];
   logic [UB-1:0]       slot_u_q    [NumUnits];
   logic [UB-1:0]       hist_u_q    [NumUnits-1];
-  logic [UB-1:0]       view        [NumUnits];
+  logic [UB-1:0]       right_view  [NumUnits];
 
   always_ff @(posedge clk_i) begin
     if (step_i) begin
@@ -76,8 +76,8 @@ module stereo_lr_check (
   end
 
   always_comb begin
-    view[0] = slot_u_q[NumUnits-1];
-    for (int k = 1; k < NumUnits; k++) view[k] = hist_u_q[k-1];
+    right_view[0] = slot_u_q[NumUnits-1];
+    for (int k = 1; k < NumUnits; k++) right_view[k] = hist_u_q[k-1];
   end
 
   // ---- Delay of the left entries --------------------------------------------------------------
@@ -114,7 +114,7 @@ module stereo_lr_check (
 
   always_ff @(posedge clk_i) begin
     if (step_i) begin
-      out_right_u_q <= view[dly_u_q[NumUnits-1]];
+      out_right_u_q <= right_view[dly_u_q[NumUnits-1]];
       out_data_q    <= dly_data_q[NumUnits-1];
     end
   end

@@ -3,7 +3,8 @@
 // search stopped before hi, RANGE_EDGE at an end of the range; otherwise the equiangular
 // sub-pixel offset (comparators of 16 |num| against (2k-1) den, k = 1..8), LR_MISMATCH
 // (|best - right best| > LR_MAX_DIFF), AMBIGUOUS (256 (c2 - cb) <= UNIQUENESS c2, the one
-// multiplier: 8 x 13 bits), the reliability min(255, (c2 - cb) >> 2) and VALID.
+// multiplier: 8 x 13 bits), the reliability min(255, (c2 - cb) >> 2) and VALID (no flag but
+// TRUNCATED, reliability >= RELIABILITY_MIN).
 //
 // Disparities are absolute levels (LB bits, 0 .. 126); the output disparity is relative to
 // DISP_OFFSET. Expects what stereo_min_search delivers: best <= minus, plus, second, and
@@ -168,7 +169,9 @@ module stereo_pixel_finish (
       if (lr_fail1_q) flags = flags | STEREO_FLAG_LR_MISMATCH;
       if (margin_scaled <= uniq_prod1_q) flags = flags | STEREO_FLAG_AMBIGUOUS;
       reliability_d = rel;
-      if (flags == 8'd0 && rel >= reliability_min1_q) flags = STEREO_FLAG_VALID;
+      // TRUNCATED is informational: the checks guard such a pixel as any other.
+      if ((flags & ~STEREO_FLAG_TRUNCATED) == 8'd0 && rel >= reliability_min1_q)
+        flags = flags | STEREO_FLAG_VALID;
     end
     flags_d = flags;
   end

@@ -1,7 +1,8 @@
 // The whole engine (rtl/stereo_engine.sv, Verilated) through its camera port, microcontroller
 // bus and video stream, decoded by the host's decoder, against the model on every pixel:
 // rendered scenes, Middlebury pairs cropped/padded to the engine's size, noise, black, white and
-// saturated frames, random camera stalls, a reset in mid-frame, a parameter change in mid-frame,
+// saturated frames, random camera stalls, a reset and a soft reset in mid-frame, a parameter
+// change in mid-frame, DISP_OFFSET with a narrow range,
 // the other output modes, the registers as the microcontroller reads them, and rectified
 // frames (maps written over the bus, also while frames run; the identity map).
 #include <algorithm>
@@ -157,6 +158,30 @@ TEST(EngineCosim, ResetInMidFrameResynchronizes) {
             << ")\n";
   ASSERT_FALSE(report.frames.empty());
   EXPECT_EQ(report.frames.back().input_index, 2) << "the frame after the reset";
+}
+
+// CTRL.SOFT_RESET in mid-frame: that frame is abandoned (the decoder may see its truncated
+// stream), the next ones are exact, with parameters written in the same frame.
+TEST(EngineCosim, SoftResetInMidFrameResynchronizes) {
+  const std::uint64_t seed = test_seed(49);
+  cosim::CosimOptions o;
+  o.seed = seed;
+  cosim::EngineCosim sim(o);
+  hls::EngineParams p = hls::EngineParams::defaults();
+  p.disp_offset = 4;
+  p.disp_max = 50;
+  const int mid = kGeometry.width * kGeometry.height / 2 + static_cast<int>(seed % 1000);
+  const std::uint8_t enable = static_cast<std::uint8_t>(rm::kCtrlEnable.mask());
+  auto writes = cosim::parameter_writes(p, 0, 1, mid - 10);
+  writes.push_back({1, mid, rm::kCtrlSoftReset.address,
+                    static_cast<std::uint8_t>(enable | rm::kCtrlSoftReset.mask())});
+  const auto report =
+      sim.run({rendered(seed), rendered(seed + 1), rendered(seed + 2), rendered(seed + 3)}, writes);
+  expect_clean(report, "soft reset", 1);
+  ASSERT_EQ(report.frames.size(), 3u);
+  EXPECT_EQ(report.frames[0].input_index, 0);
+  EXPECT_EQ(report.frames[1].input_index, 2) << "the frame after the soft reset";
+  EXPECT_EQ(report.frames[1].frame.header.params, p);
 }
 
 // Parameters written while a frame runs: that frame keeps the old ones, the next takes the new.

@@ -165,6 +165,13 @@ class CoreBench {
     idle();
     clock();
   }
+  // CTRL.SOFT_RESET: one clock high, as the register block pulses it.
+  void soft_reset() {
+    idle();
+    top_->soft_reset_i = 1;
+    clock();
+    top_->soft_reset_i = 0;
+  }
   void drain(int cycles = 400) {
     for (int i = 0; i < cycles * kPasses; ++i) idle_clock();
   }
@@ -309,6 +316,32 @@ TEST(RtlCore, ResynchronizesAfterBrokenFrames) {
   bench.send(b, 0.0, 1);
   bench.drain();
   EXPECT_EQ(compare(bench.take_results(), b, p, "after a short line"), 0);
+}
+
+// A soft reset in mid-frame (and one in the drain after a frame's last pixel): the frame is
+// abandoned, the next one is exact, with other parameters.
+TEST(RtlCore, SoftResetInMidFrameResynchronizes) {
+  const std::uint64_t seed = stereowalk::rtl_test::test_seed(35);
+  std::mt19937_64 rng(seed);
+  CoreBench bench(seed);
+  const Pair a = synthetic_pair(rng), b = synthetic_pair(rng);
+  const hls::EngineParams p = random_params(rng), q = random_params(rng);
+  bench.set_params(p);
+  bench.send(a, 0.0, 0, kWidth * (kHeight - 2 * kReach) + 11);  // results in flight
+  bench.soft_reset();
+  bench.drain();
+  (void)bench.take_results();
+  bench.set_params(q);
+  bench.send(b, 0.02, 1);
+  bench.drain();
+  EXPECT_EQ(compare(bench.take_results(), b, q, "after a soft reset"), 0);
+  bench.send(a, 0.0, 0);
+  bench.soft_reset();  // while the last 64 results drain
+  bench.drain();
+  (void)bench.take_results();
+  bench.send(a, 0.0, 0);
+  bench.drain();
+  EXPECT_EQ(compare(bench.take_results(), a, q, "after a soft reset in the drain"), 0);
 }
 
 }  // namespace

@@ -38,7 +38,8 @@ TEST(RtlLrCheck, RightBestOfEveryEntryMatchesTheDiagonal) {
     const bool step = rng() % 4 != 0;
     Costs c;
     const std::uint32_t span = rng() % 2 ? 3 : 5808;
-    for (auto& v : c) v = rng() % 5 == 0 ? hls::kCostNone : static_cast<std::uint32_t>(rng() % (span + 1));
+    for (auto& v : c)
+      v = rng() % 5 == 0 ? hls::kCostNone : static_cast<std::uint32_t>(rng() % (span + 1));
     const bool entry = step && rng() % 3 != 0;
     const int best_u = static_cast<int>(rng() % kUnits);
     for (int i = 0; i < (kUnits * hls::kCostBits + 31) / 32; ++i) io.costs_i[i] = 0;

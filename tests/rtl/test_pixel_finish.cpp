@@ -57,7 +57,8 @@ Case random_case(std::mt19937_64& rng) {
   c.s.best = static_cast<std::uint32_t>(uni(0, scale));
   auto above = [&](std::uint32_t b) {
     const int k = uni(0, 5);
-    return k == 0 ? b : std::min<std::uint32_t>(5808, b + static_cast<std::uint32_t>(uni(0, k == 1 ? 3 : scale)));
+    const auto step = static_cast<std::uint32_t>(uni(0, k == 1 ? 3 : scale));
+    return k == 0 ? b : std::min<std::uint32_t>(5808, b + step);
   };
   c.s.minus = c.s.best_d > lo ? above(c.s.best) : hls::kCostNone;
   c.s.plus = c.s.best_d < c.last_d ? above(c.s.best) : hls::kCostNone;

@@ -65,6 +65,7 @@ struct StartedFrame {
   hls::EngineParams params;
   int mode;
   std::optional<hls::StereoRectifyMap> map;  // the frame's rectification (RECT_CTRL.ENABLE)
+  bool abandoned = false;  // CTRL.SOFT_RESET came while the camera was sending it
 };
 
 struct DecodedFrame {
@@ -225,6 +226,11 @@ class EngineCosim::Impl {
       if (w.frame > frame || (w.frame == frame && w.pixel > pixel)) break;
       bus_.queue_write(w.address, w.value);
       registers_.write(w.address, w.value);
+      // A soft reset in mid-frame abandons the frame being sent: it never comes out whole.
+      if (w.address == regmap::kCtrlSoftReset.address &&
+          (w.value & regmap::kCtrlSoftReset.mask()) != 0 && feed_.active && feed_.i > 0 &&
+          !started_[epoch_].empty())
+        started_[epoch_].back().abandoned = true;
       ++next_write_;
     }
   }
@@ -448,7 +454,9 @@ CosimReport EngineCosim::Impl::finish() {
   // that did (a reset cuts the rest).
   auto expected = [&] {
     const std::size_t ours = epoch_ == start_epoch_ ? started_before_ : 0;
-    int n = static_cast<int>(started_[epoch_].size() - ours);
+    int n = 0;
+    for (std::size_t i = ours; i < started_[epoch_].size(); ++i)
+      if (!started_[epoch_][i].abandoned) ++n;
     for (const auto& d : decoded_)
       if (d.epoch != epoch_) ++n;
     return n;
