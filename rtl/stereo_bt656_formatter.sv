@@ -50,7 +50,7 @@ module stereo_bt656_formatter (
   parameter integer Width = 352;
   parameter integer Height = 288;
   parameter integer Window = 9;
-  parameter integer FifoDepth = 2048;
+  parameter integer FifoDepth = 4096;
 
   localparam integer ResultBits = 26;  // {disparity16[9:0], reliability[7:0], flags[7:0]}
   localparam integer Reach = 3 + Window / 2;  // census radius + window radius

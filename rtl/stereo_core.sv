@@ -438,6 +438,8 @@ module stereo_core (
   logic unused_stage;
   assign unused_stage = ^{st_valid_q[2], ms_valid};
 
-  assign result_valid_o = result_valid_q;
+  // The registered result is older than any element entering with flush_i: dropped too (the
+  // formatter keeps a result that comes with its flush, as the new frame's).
+  assign result_valid_o = result_valid_q && !flush_i;
   assign result_o       = result_q;
 endmodule

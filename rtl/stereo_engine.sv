@@ -40,7 +40,7 @@ module stereo_engine (
   parameter integer Height = 288;
   parameter integer Window = 9;
   parameter integer NumUnits = 64;
-  parameter integer FifoDepth = 2048;
+  parameter integer FifoDepth = 4096;
   parameter integer BandRows = STEREO_RECT_DEFAULT_BAND_ROWS;  // the rectifier's line buffers
   localparam integer Passes = 1;  // NumUnits = 64 only (stereo_core checks it)
   localparam integer PassBits = 1;

@@ -14,7 +14,7 @@
 #
 # Usage: scripts/synth.sh [--quick] [GENERATED_DIR]
 #   --quick: only the kept run; its sum is then the total (a few percent high, see the doc).
-#   GENERATED_DIR holds stereo_fixed_point.vh, stereo_rsqrt_lut.memh, stereo_regs.vh and
+#   GENERATED_DIR holds stereo_fixed_point.vh, stereo_regs.vh and
 #   stereo_regs.sv (the build's rtl/generated; default build/release/rtl/generated, configured
 #   and generated if missing). Yosys runs under `nice`, one run at a time: about 10 + 14 minutes
 #   on one core (--quick: 10). SYNTH_WORK=DIR keeps the Yosys scripts, logs and outputs in DIR.
@@ -42,7 +42,7 @@ fi
 [ -d "$work" ] || { echo "synth: no work directory" >&2; exit 2; }
 
 top=stereo_engine
-keep=(stereo_match_unit stereo_window_sums stereo_line_delay stereo_peak_search
+keep=(stereo_census stereo_cost_unit stereo_line_delay stereo_min_search stereo_lr_check
       stereo_pixel_finish stereo_bt656_formatter stereo_rectifier)
 sources=("$root"/rtl/*.sv "$gen/stereo_regs.sv")
 keep_patterns=()
@@ -82,7 +82,6 @@ run_yosys() {  # NAME: runs NAME.ys into NAME.log, its seconds into NAME.seconds
   local name=$1 t0
   echo "synth: yosys $name run (log: $work/$name.log) ..." >&2
   t0=$(date +%s)
-  # Yosys reads $readmemh paths relative to its working directory: run it in the generated dir.
   if ! (cd "$gen" && nice yosys -q -l "$work/$name.log" -s "$work/$name.ys" >/dev/null 2>&1); then
     echo "synth: yosys $name run failed; the end of its log:" >&2
     tail -n 40 "$work/$name.log" >&2

@@ -99,7 +99,7 @@ add_dependencies(test_mcu_regs_model stereowalk_regs_rtl)
 # and decoded back.
 set(STEREOWALK_RTL_SOURCES_tb_bt656_formatter ${STEREOWALK_RTL_DIR}/stereo_bt656_formatter.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/tb_bt656_formatter.sv)
-foreach(_bt656 "test_bt656_formatter;352;288;${STEREOWALK_WINDOW};2048"
+foreach(_bt656 "test_bt656_formatter;352;288;${STEREOWALK_WINDOW};4096"
                "test_bt656_formatter_small;40;24;5;64")
   list(GET _bt656 0 _name)
   list(GET _bt656 1 _width)

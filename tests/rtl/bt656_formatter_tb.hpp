@@ -19,6 +19,7 @@
 
 #include "Vtb_bt656_formatter.h"
 #include "rtl_sim.hpp"
+#include "stereowalk/hls/stereo_model.hpp"
 #include "stereowalk/video/bt656.hpp"
 
 #ifndef STEREOWALK_TB_SUITE
@@ -41,6 +42,14 @@ constexpr std::size_t kFrameWords = video::frame_bytes(kWidth, kHeight) / 4;
 
 // ---- Frames and the results the engine delivers for them ----------------------------------------
 
+// The positions with a result (mode 0): the window centres q .. size - q - 1 with the reach
+// q = 3 + Window / 2 of hls::window_reach; the formatter sends BORDER elsewhere, which the
+// frames below hold there, so encode_frame writes the same bytes.
+constexpr bool has_result(int x, int y) {
+  const int q = hls::window_reach(kWindow);
+  return x >= q && x < kWidth - q && y >= q && y < kHeight - q;
+}
+
 struct TbFrame {
   video::VideoFrame frame;
   std::vector<std::uint32_t> results;  // result_i values, in order
@@ -56,16 +65,19 @@ TbFrame make_frame(std::mt19937_64& rng, std::uint8_t mode) {
   h.width = kWidth;
   h.height = kHeight;
   h.window = kWindow;
-  h.params = {static_cast<std::uint8_t>(rng() % 64), static_cast<std::uint8_t>(rng() % 64),
-              static_cast<std::uint8_t>(rng()),      static_cast<std::uint8_t>(rng()),
-              static_cast<std::uint8_t>(rng()),      static_cast<std::uint8_t>(rng())};
+  h.params.disp_offset = static_cast<std::uint8_t>(rng() % 64);
+  h.params.disp_min = static_cast<std::uint8_t>(rng() % 64);
+  h.params.disp_max = static_cast<std::uint8_t>(rng() % 64);
+  h.params.uniqueness = static_cast<std::uint8_t>(rng());
+  h.params.lr_max_diff = static_cast<std::uint8_t>(rng() % 64);
+  h.params.reliability_min = static_cast<std::uint8_t>(rng());
   if (mode == video::kModeDisparity) {
     hls::DisparityFrame& f = t.frame.disparity;
     f = {Plane<std::uint16_t>(kWidth, kHeight), Plane<std::uint8_t>(kWidth, kHeight),
          Plane<std::uint8_t>(kWidth, kHeight, hls::kFlagBorder)};
     for (int y = 0; y < kHeight; ++y)
       for (int x = 0; x < kWidth; ++x) {
-        if (!video::is_computed_pixel(h, x, y)) continue;
+        if (!has_result(x, y)) continue;
         const auto d =
             static_cast<std::uint16_t>(rng() % 16 == 0 ? (rng() % 2) * 1016 : rng() % 1017);
         const auto rel = static_cast<std::uint8_t>(rng());
@@ -95,10 +107,6 @@ TbFrame make_frame(std::mt19937_64& rng, std::uint8_t mode) {
 const std::vector<std::uint32_t>& consumed_table(std::uint8_t mode) {
   static const auto tables = [] {
     std::vector<std::vector<std::uint32_t>> t(3);
-    video::FrameHeader h;
-    h.width = kWidth;
-    h.height = kHeight;
-    h.window = kWindow;
     for (std::uint8_t m = 0; m < 3; ++m) {
       auto& c = t[m];
       c.reserve(kFrameWords + 1);
@@ -109,7 +117,7 @@ const std::vector<std::uint32_t>& consumed_table(std::uint8_t mode) {
         c.push_back(n);
         c.push_back(n);
         for (int x = 0; x < kWidth; ++x) {
-          n += (m == 1 || (m == 0 && video::is_computed_pixel(h, x, y))) ? 1 : 0;
+          n += (m == 1 || (m == 0 && has_result(x, y))) ? 1 : 0;
           c.push_back(n);
         }
       }

@@ -177,6 +177,7 @@ class CoreBench {
   }
   std::vector<Result> take_results() { return std::exchange(results_, {}); }
   std::uint64_t cycles() const { return cycles_; }
+  int results_in_flush() const { return results_in_flush_; }
   Vtb_stereo_core& io() { return *top_; }
 
  private:
@@ -190,6 +191,8 @@ class CoreBench {
   void clock() {
     top_->clk_i = 1;
     top_->eval();
+    // A result while flush_o is high would be taken by the formatter as the new frame's.
+    if (top_->result_valid_o && top_->flush_o) ++results_in_flush_;
     if (top_->result_valid_o) {
       const std::uint32_t r = top_->result_o;
       results_.push_back({static_cast<std::uint16_t>(r >> 16), static_cast<std::uint8_t>(r >> 8),
@@ -205,6 +208,7 @@ class CoreBench {
   std::unique_ptr<Vtb_stereo_core> top_;
   std::vector<Result> results_;
   std::uint64_t cycles_ = 0;
+  int results_in_flush_ = 0;
 };
 
 // Compares the results of one frame (raster order over the computed pixels) with the model.
@@ -316,6 +320,42 @@ TEST(RtlCore, ResynchronizesAfterBrokenFrames) {
   bench.send(b, 0.0, 1);
   bench.drain();
   EXPECT_EQ(compare(bench.take_results(), b, p, "after a short line"), 0);
+  EXPECT_EQ(bench.results_in_flush(), 0);
+}
+
+// Mode 1 (left luma for every pixel, through the left-right delay too) after a mode-0 frame
+// and before a mode-2 frame (nothing), back to back: every pixel in order, nothing more.
+TEST(RtlCore, LumaAndPatternModesBetweenDisparityFrames) {
+  const std::uint64_t seed = stereowalk::rtl_test::test_seed(36);
+  std::mt19937_64 rng(seed);
+  CoreBench bench(seed);
+  const Pair a = synthetic_pair(rng), b = synthetic_pair(rng);
+  const hls::EngineParams p = random_params(rng);
+  bench.set_params(p, 0);
+  bench.send(a, 0.0, 0);
+  bench.set_params(p, 1);
+  bench.send(b, 0.0, 0);
+  bench.set_params(p, 2);
+  bench.send(a, 0.0, 0);
+  bench.set_params(p, 0);
+  bench.send(b, 0.0, 0);
+  bench.drain();
+  std::vector<Result> all = bench.take_results();
+  const std::size_t per = static_cast<std::size_t>(kWidth - 2 * kReach) * (kHeight - 2 * kReach);
+  const std::size_t luma = static_cast<std::size_t>(kWidth) * kHeight;
+  ASSERT_EQ(all.size(), 2 * per + luma);
+  EXPECT_EQ(compare({all.begin(), all.begin() + static_cast<std::ptrdiff_t>(per)}, a, p, "mode 0"), 0);
+  int bad = 0;
+  for (std::size_t i = 0; i < luma; ++i) {
+    const Result& r = all[per + i];
+    const std::uint32_t v = (std::uint32_t{r.disparity16} << 16) | (r.reliability << 8) | r.flags;
+    if (v != b.left.data()[i] && ++bad <= 5)
+      ADD_FAILURE() << "luma pixel " << i << ": " << v << " want " << int{b.left.data()[i]};
+  }
+  EXPECT_EQ(bad, 0);
+  EXPECT_EQ(compare({all.begin() + static_cast<std::ptrdiff_t>(per + luma), all.end()}, b, p,
+                    "mode 0 after 2"),
+            0);
 }
 
 // A soft reset in mid-frame (and one in the drain after a frame's last pixel): the frame is
@@ -342,6 +382,7 @@ TEST(RtlCore, SoftResetInMidFrameResynchronizes) {
   bench.send(a, 0.0, 0);
   bench.drain();
   EXPECT_EQ(compare(bench.take_results(), a, q, "after a soft reset in the drain"), 0);
+  EXPECT_EQ(bench.results_in_flush(), 0);
 }
 
 }  // namespace
