@@ -282,20 +282,28 @@ module stereo_core (
   assign min6    = bank_disp_min_q[st_tag_q[6]];
   assign max6    = bank_disp_max_q[st_tag_q[6]];
 
-  always_ff @(posedge clk_i) begin : range_mask
-    logic [XBits:0] reach;  // x - 2q - DISP_OFFSET: the largest unit with a right window
-    logic [LB-1:0]  hi;
-    hi = LB'(offset6) + LB'(max6);
-    reach = {1'b0, st_x_q[6]} - (XBits + 1)'(2 * Q) - (XBits + 1)'(offset6);
+  logic [Units*CostBits-1:0] masked6;
+  logic [LB-1:0]             last_d6;
+  logic [XBits:0]            reach6;  // x - 2q - DISP_OFFSET: the largest unit with a right window
+  logic [XBits:0]            right6;  // x - 2q: the largest level with a right window
+  logic [LB-1:0]             hi6;
+
+  always_comb begin
+    hi6     = LB'(offset6) + LB'(max6);
+    right6  = {1'b0, st_x_q[6]} - (XBits + 1)'(2 * Q);
+    reach6  = right6 - (XBits + 1)'(offset6);
+    masked6 = {Units{None}};
     for (int u = 0; u < Units; u++) begin
-      if (st_computed_q[6] && DB'(u) >= min6 && DB'(u) <= max6 && !reach[XBits]
-          && (XBits + 1)'(u) <= reach)
-        masked7_q[u*CostBits+:CostBits] <= costs6[u*CostBits+:CostBits];
-      else
-        masked7_q[u*CostBits+:CostBits] <= None;
+      if (st_computed_q[6] && DB'(u) >= min6 && DB'(u) <= max6 && !reach6[XBits]
+          && (XBits + 1)'(u) <= reach6)
+        masked6[u*CostBits+:CostBits] = costs6[u*CostBits+:CostBits];
     end
-    if ({1'b0, st_x_q[6]} - (XBits + 1)'(2 * Q) >= (XBits + 1)'(hi)) last_d7_q <= hi;
-    else last_d7_q <= LB'(st_x_q[6] - XBits'(2 * Q));
+    last_d6 = (right6 >= (XBits + 1)'(hi6)) ? hi6 : LB'(right6);
+  end
+
+  always_ff @(posedge clk_i) begin
+    masked7_q <= masked6;
+    last_d7_q <= last_d6;
   end
 
   // ---- Stages 7 .. 9: minimum search ------------------------------------------------------------

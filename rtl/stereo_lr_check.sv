@@ -57,18 +57,28 @@ module stereo_lr_check (
   logic [UB-1:0]       hist_u_q    [NumUnits-1];
   logic [UB-1:0]       right_view  [NumUnits];
 
+  // Next slots, flat (slot u in [u*bits +: bits]).
+  logic [NumUnits*CostBits-1:0] slot_cost_d;
+  logic [NumUnits*UB-1:0]       slot_u_d;
+
+  always_comb begin
+    slot_cost_d[CostBits-1:0] = costs_i[CostBits-1:0];
+    slot_u_d[UB-1:0]          = '0;
+    for (int u = 1; u < NumUnits; u++) begin
+      slot_cost_d[u*CostBits+:CostBits] = slot_cost_q[u-1];
+      slot_u_d[u*UB+:UB]                = slot_u_q[u-1];
+      if (costs_i[u*CostBits+:CostBits] < slot_cost_q[u-1]) begin
+        slot_cost_d[u*CostBits+:CostBits] = costs_i[u*CostBits+:CostBits];
+        slot_u_d[u*UB+:UB]                = UB'(u);
+      end
+    end
+  end
+
   always_ff @(posedge clk_i) begin
     if (step_i) begin
-      slot_cost_q[0] <= costs_i[CostBits-1:0];
-      slot_u_q[0]    <= '0;
-      for (int u = 1; u < NumUnits; u++) begin
-        if (costs_i[u*CostBits+:CostBits] < slot_cost_q[u-1]) begin
-          slot_cost_q[u] <= costs_i[u*CostBits+:CostBits];
-          slot_u_q[u]    <= UB'(u);
-        end else begin
-          slot_cost_q[u] <= slot_cost_q[u-1];
-          slot_u_q[u]    <= slot_u_q[u-1];
-        end
+      for (int u = 0; u < NumUnits; u++) begin
+        slot_cost_q[u] <= slot_cost_d[u*CostBits+:CostBits];
+        slot_u_q[u]    <= slot_u_d[u*UB+:UB];
       end
       hist_u_q[0] <= slot_u_q[NumUnits-1];
       for (int k = 1; k < NumUnits - 1; k++) hist_u_q[k] <= hist_u_q[k-1];
