@@ -141,15 +141,18 @@ module stereo_pixel_finish (
 
   always_comb begin : finish
     logic [3:0]          mag;
+    logic [CostBits+4:0] odd_den;
     logic [OutBits-1:0]  base;
     logic [ProdBits-1:0] margin_scaled;
     logic [7:0]          rel;
     logic [7:0]          flags;
+    // (2k - 1) den as shifts and adds of den (no multiplier), 16 |num| as a shift.
     mag = '0;
     for (int k = 1; k <= 8; k++) begin
-      if ((CostBits + 5)'(num_abs1_q) * (CostBits + 5)'(16)
-          >= (CostBits + 5)'(den1_q) * (CostBits + 5)'(2 * k - 1))
-        mag = mag + 4'd1;
+      odd_den = '0;
+      for (int b = 0; b < 4; b++)
+        if (((2 * k - 1) >> b) % 2 == 1) odd_den = odd_den + ((CostBits + 5)'(den1_q) << b);
+      if (((CostBits + 5)'(num_abs1_q) << 4) >= odd_den) mag = mag + 4'd1;
     end
     if (den1_q == '0) mag = '0;
     base = OutBits'(rel_d1_q) << SubBits;
