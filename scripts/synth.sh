@@ -105,7 +105,7 @@ seconds = {n: int((work / f"{n}.seconds").read_text()) for n in ("kept", "flat")
 logs = {n: (work / f"{n}.log").read_text(errors="replace") for n in seconds}
 
 
-def base(name):  # "$paramod$<hash>\stereo_match_unit" -> "stereo_match_unit"
+def base(name):  # "$paramod$<hash>\stereo_cost_unit" -> "stereo_cost_unit"
     return name.split("\\")[-1]
 
 
@@ -257,7 +257,7 @@ w("")
 w("## What was synthesized")
 w("")
 cfg = ", ".join(f"{k} {v}" for k, v in params.items())
-w(f"`{top}` at its default parameters ({cfg}; `LutFile` the generated rsqrt table), out of "
+w(f"`{top}` at its default parameters ({cfg}), out of "
   "context (`-noiopad`: no I/O buffers), by Yosys 0.23 `synth_xilinx -family xc7 -flatten` "
   "(7-series: LUT6, CARRY4, DSP48E1, RAMB18E1/RAMB36E1) with its default options: block RAM, "
   "LUT RAM, shift-register and DSP inference on, no retiming. Two runs:")
@@ -267,14 +267,14 @@ if not quick:
       "totals, the DSP registers and the logic depth below are this run's.")
 w("- **kept**: " + ", ".join(f"`{m}`" for m in keep) + " stay separate netlists "
   "(`keep_hierarchy`), each synthesized once and counted once per instance; everything else "
-  "(`stereo_core`'s own logic, `stereo_input_sync`, the right-image `stereo_rsqrt`, "
-  "`stereo_regs`, `stereo_mcu_bus`, `stereo_reset_sync`) is flattened into the top. The "
+  "(`stereo_core`'s own logic: the DISP_OFFSET delay, the 64-column right-code histories, the "
+  "range mask; `stereo_input_sync`, `stereo_regs`, `stereo_mcu_bus`, `stereo_reset_sync`) is "
+  "flattened into the top. The "
   "per-module table and the memory mapping are this run's. Its sum is higher than the flat "
   "run: nothing is shared or propagated across a kept module's ports, so each of the 64 units "
   "keeps its own copy of the control pipeline (valid, address, first-row/column flags) that the "
-  "flat netlist merges into one, `stereo_peak_search` keeps the pass accumulator and "
-  "`first_pass`/`last_pass` logic that one pass per pixel makes constant, and ABC maps the "
-  "smaller netlists differently (more MUXF7/MUXF8 wide functions)."
+  "flat netlist merges into one, and ABC maps the smaller netlists differently (more "
+  "MUXF7/MUXF8 wide functions)."
   + (" (`--quick`: only this run; its sum is the total.)" if quick else ""))
 w("")
 w("Run time of the script: " + ", ".join(f"{n} run {minsec(s)}" for n, s in seconds.items())
@@ -340,12 +340,12 @@ w("")
 if not_bram:
     w("**Not in block RAM:** " + ", ".join(f"`{m}`" for m in not_bram) + ".")
 else:
-    w("Every RAM and ROM of the RTL (`col_mem`, `mem`, `rom`, `fifo_mem`) is block RAM"
-      + ("" if quick else ", in both runs") + "; the registers and LUT RAM are the two-entry "
-      "parameter banks of `stereo_core`. Yosys builds everything from RAMB18E1 halves (a "
-      "352 x 30 column RAM, 2464 x 16 line delay in three, 3072 x 16 ROM in three, 2048 x 26 "
-      "FIFO in three 2048 x 9); Vivado would pair them into RAMB36E1 tiles, hence the 36 Kb "
-      "figure.")
+    w("Every RAM of the RTL (`mem`, `fifo_mem`, the rectifier's) is block RAM"
+      + ("" if quick else ", in both runs") + "; the LUT RAM is the two-entry "
+      "parameter banks of `stereo_core`. The census line RAMs (352 x 48), the 64 units' "
+      "column-sum RAMs (352 x 9, one RAMB18 each), the code line delay (9 rows x 352 x 96 bits) "
+      "and the 4096 x 26 FIFO; Vivado would pair RAMB18 halves into RAMB36E1 tiles, hence the "
+      "36 Kb figure.")
 w("")
 w("## Logic depth" + (" (kept run, flattened after synthesis)" if quick else " (flat run)"))
 w("")
@@ -410,26 +410,25 @@ w(f"| FFs | {fmt(total['ff'])} | {vv['ff']:,} |")
 w(f"| block RAM (36 Kb) | {fmt(total['bram36'])} | {vv['bram']} |")
 w(f"| DSP | {fmt(total['dsp'])} | {vv['dsp']} |")
 w(f"| disparities evaluated per clock | {units} | {vv['disp']} |")
-w(f"| matching | normalized cross-correlation, {params.get('Window')}x{params.get('Window')} "
-  "| SAD of Sobel-x, 11x11 in the example's configuration |")
+w(f"| matching | 7x7 census, Hamming costs summed {params.get('Window')}x"
+  f"{params.get('Window')}, left-right check | SAD of Sobel-x, 11x11 in the example's "
+  "configuration |")
 w(f"| frame | {params.get('Width')}x{params.get('Height')} | 1920x1080 |")
 w("")
-w("This is not like for like. This engine computes normalized cross-correlation: every "
-  "disparity unit keeps a column RAM of sums of L*R products, makes two 8x8 products per pixel, "
-  "the covariance N*S_LR - S_L*S_R and the score, a 32-bit covariance times the right window's "
-  f"30-bit 1/sqrt(variance) factor, for {units} disparities in parallel at one pixel per clock "
-  f"on a CIF frame; a {units}-way search then keeps the best and second-best local maximum and "
-  "the best one's neighbours for the sub-pixel fit. The multiplies are the "
-  f"{fmt(total['dsp'])} DSPs ({total['dsp'] / units:.1f} per disparity); SAD needs none (7 in "
-  "all). Their block RAM is mostly line buffers for 1920-pixel rows; ours is mostly the 64 "
-  "per-unit column RAMs of product sums, state that SAD recomputes from the buffered rows "
-  "instead. Their figures are "
+w("This is not like for like. Per pixel this engine makes two 7x7 census codes, and per "
+  "disparity unit two 48-bit Hamming distances (the row entering and the row leaving the "
+  "window), a column sum in block RAM and a running box over the window's columns, for "
+  f"{units} disparities in parallel at one pixel per clock on a CIF frame; then a "
+  f"{units}-way minimum and a second {units}-way minimum away from it, a chain of {units} "
+  "running minima along the cost volume's diagonal for the left-right check, and one "
+  "8 x 13 multiply (the uniqueness test). The other DSPs are the rectifier's. Their block "
+  "RAM is mostly line buffers for 1920-pixel rows; ours is mostly the 64 per-unit column-sum "
+  "RAMs and the code line delay. Their figures are "
   "Vivado's on UltraScale+ (LUT6, DSP48E2) after AMD's flow; ours a Yosys synthesis estimate "
   "for 7-series before Vivado's optimization, placement or timing closure, so differences of a "
-  f"few tens of percent mean little. Per disparity the fabric is of the same order "
-  f"({total['lut_total'] / units:,.0f} LUTs and {total['ff'] / units:,.0f} FFs here against "
-  f"{vv['lut'] / vv['disp']:,.0f} and {vv['ff'] / vv['disp']:,.0f} there); what is real is "
-  "the DSP count and the block RAM for the column sums, the price of the normalization.")
+  f"few tens of percent mean little. Per disparity: {total['lut_total'] / units:,.0f} LUTs and "
+  f"{total['ff'] / units:,.0f} FFs here against {vv['lut'] / vv['disp']:,.0f} and "
+  f"{vv['ff'] / vv['disp']:,.0f} there.")
 w("")
 out.write_text("\n".join(L))
 
