@@ -19,7 +19,6 @@
 
 #include "Vtb_bt656_formatter.h"
 #include "rtl_sim.hpp"
-#include "stereowalk/hls/stereo_model.hpp"
 #include "stereowalk/video/bt656.hpp"
 
 #ifndef STEREOWALK_TB_SUITE
@@ -42,12 +41,13 @@ constexpr std::size_t kFrameWords = video::frame_bytes(kWidth, kHeight) / 4;
 
 // ---- Frames and the results the engine delivers for them ----------------------------------------
 
-// The positions with a result (mode 0): the window centres q .. size - q - 1 with the reach
-// q = 3 + Window / 2 of hls::window_reach; the formatter sends BORDER elsewhere, which the
-// frames below hold there, so encode_frame writes the same bytes.
-constexpr bool has_result(int x, int y) {
-  const int q = hls::window_reach(kWindow);
-  return x >= q && x < kWidth - q && y >= q && y < kHeight - q;
+// The positions with a result (mode 0): the window centres, as video::is_computed_pixel.
+inline bool has_result(int x, int y) {
+  video::FrameHeader h;
+  h.width = kWidth;
+  h.height = kHeight;
+  h.window = kWindow;
+  return video::is_computed_pixel(h, x, y);
 }
 
 struct TbFrame {
