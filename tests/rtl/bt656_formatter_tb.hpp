@@ -41,6 +41,15 @@ constexpr std::size_t kFrameWords = video::frame_bytes(kWidth, kHeight) / 4;
 
 // ---- Frames and the results the engine delivers for them ----------------------------------------
 
+// The positions with a result (mode 0): the window centres, as video::is_computed_pixel.
+inline bool has_result(int x, int y) {
+  video::FrameHeader h;
+  h.width = kWidth;
+  h.height = kHeight;
+  h.window = kWindow;
+  return video::is_computed_pixel(h, x, y);
+}
+
 struct TbFrame {
   video::VideoFrame frame;
   std::vector<std::uint32_t> results;  // result_i values, in order
@@ -56,16 +65,19 @@ TbFrame make_frame(std::mt19937_64& rng, std::uint8_t mode) {
   h.width = kWidth;
   h.height = kHeight;
   h.window = kWindow;
-  h.params = {static_cast<std::uint8_t>(rng() % 64), static_cast<std::uint8_t>(rng() % 64),
-              static_cast<std::uint8_t>(rng()),      static_cast<std::uint8_t>(rng()),
-              static_cast<std::uint8_t>(rng()),      static_cast<std::uint8_t>(rng())};
+  h.params.disp_offset = static_cast<std::uint8_t>(rng() % 64);
+  h.params.disp_min = static_cast<std::uint8_t>(rng() % 64);
+  h.params.disp_max = static_cast<std::uint8_t>(rng() % 64);
+  h.params.uniqueness = static_cast<std::uint8_t>(rng());
+  h.params.lr_max_diff = static_cast<std::uint8_t>(rng() % 64);
+  h.params.reliability_min = static_cast<std::uint8_t>(rng());
   if (mode == video::kModeDisparity) {
     hls::DisparityFrame& f = t.frame.disparity;
     f = {Plane<std::uint16_t>(kWidth, kHeight), Plane<std::uint8_t>(kWidth, kHeight),
          Plane<std::uint8_t>(kWidth, kHeight, hls::kFlagBorder)};
     for (int y = 0; y < kHeight; ++y)
       for (int x = 0; x < kWidth; ++x) {
-        if (!video::is_computed_pixel(h, x, y)) continue;
+        if (!has_result(x, y)) continue;
         const auto d =
             static_cast<std::uint16_t>(rng() % 16 == 0 ? (rng() % 2) * 1016 : rng() % 1017);
         const auto rel = static_cast<std::uint8_t>(rng());
@@ -95,10 +107,6 @@ TbFrame make_frame(std::mt19937_64& rng, std::uint8_t mode) {
 const std::vector<std::uint32_t>& consumed_table(std::uint8_t mode) {
   static const auto tables = [] {
     std::vector<std::vector<std::uint32_t>> t(3);
-    video::FrameHeader h;
-    h.width = kWidth;
-    h.height = kHeight;
-    h.window = kWindow;
     for (std::uint8_t m = 0; m < 3; ++m) {
       auto& c = t[m];
       c.reserve(kFrameWords + 1);
@@ -109,7 +117,7 @@ const std::vector<std::uint32_t>& consumed_table(std::uint8_t mode) {
         c.push_back(n);
         c.push_back(n);
         for (int x = 0; x < kWidth; ++x) {
-          n += (m == 1 || (m == 0 && video::is_computed_pixel(h, x, y))) ? 1 : 0;
+          n += (m == 1 || (m == 0 && has_result(x, y))) ? 1 : 0;
           c.push_back(n);
         }
       }
@@ -148,9 +156,9 @@ class Bench {
     m.mode_i = static_cast<std::uint8_t>(rng_() & 3);
     m.disp_min_i = static_cast<std::uint8_t>(rng_() & 63);
     m.disp_max_i = static_cast<std::uint8_t>(rng_() & 63);
-    m.texture_min_i = static_cast<std::uint8_t>(rng_());
-    m.score_min_i = static_cast<std::uint8_t>(rng_());
-    m.ambiguity_min_i = static_cast<std::uint8_t>(rng_());
+    m.disp_offset_i = static_cast<std::uint8_t>(rng_() & 63);
+    m.uniqueness_i = static_cast<std::uint8_t>(rng_());
+    m.lr_max_diff_i = static_cast<std::uint8_t>(rng_() & 63);
     m.reliability_min_i = static_cast<std::uint8_t>(rng_());
   }
   void start(const video::FrameHeader& h) {
@@ -161,9 +169,9 @@ class Bench {
     m.mode_i = h.mode;
     m.disp_min_i = h.params.disp_min;
     m.disp_max_i = h.params.disp_max;
-    m.texture_min_i = h.params.texture_min;
-    m.score_min_i = h.params.score_min;
-    m.ambiguity_min_i = h.params.ambiguity_min;
+    m.disp_offset_i = h.params.disp_offset;
+    m.uniqueness_i = h.params.uniqueness;
+    m.lr_max_diff_i = h.params.lr_max_diff;
     m.reliability_min_i = h.params.reliability_min;
   }
   void result(std::uint32_t r) {

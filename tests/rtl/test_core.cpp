@@ -24,8 +24,8 @@ using Image = stereowalk::Plane<std::uint8_t>;
 constexpr int kWidth = STEREOWALK_TB_WIDTH;
 constexpr int kHeight = STEREOWALK_TB_HEIGHT;
 constexpr int kWindow = STEREOWALK_TB_WINDOW;
-constexpr int kUnits = STEREOWALK_TB_UNITS;
-constexpr int kPasses = hls::kMaxDisparities / kUnits;
+constexpr int kPasses = 1;
+constexpr int kReach = hls::window_reach(kWindow);
 
 struct Pair {
   Image left{kWidth, kHeight};
@@ -78,13 +78,17 @@ Pair noise_pair(std::mt19937_64& rng) {
   return p;
 }
 
+// Any legal set for the frame size: lo = DISP_OFFSET + DISP_MIN <= width - 2q - 3.
 hls::EngineParams random_params(std::mt19937_64& rng) {
   hls::EngineParams p = hls::EngineParams::defaults();
-  p.disp_min = static_cast<std::uint8_t>(rng() % 20);
+  const int lo_max = kWidth - 2 * kReach - 3;
+  do {
+    p.disp_offset = static_cast<std::uint8_t>(rng() % 3 == 0 ? 0 : rng() % 64);
+    p.disp_min = static_cast<std::uint8_t>(rng() % 20);
+  } while (p.disp_offset + p.disp_min > lo_max);
   p.disp_max = static_cast<std::uint8_t>(std::min<unsigned>(63, p.disp_min + 2 + rng() % 62));
-  p.texture_min = static_cast<std::uint8_t>(rng() % 8);
-  p.score_min = static_cast<std::uint8_t>(rng() % 256);
-  p.ambiguity_min = static_cast<std::uint8_t>(rng() % 64);
+  p.uniqueness = static_cast<std::uint8_t>(rng() % 2 ? rng() % 64 : rng() % 256);
+  p.lr_max_diff = static_cast<std::uint8_t>(rng() % 3 == 0 ? 63 : rng() % 4);
   p.reliability_min = static_cast<std::uint8_t>(rng() % 64);
   return p;
 }
@@ -118,11 +122,11 @@ class CoreBench {
 
   void set_params(const hls::EngineParams& p, int mode = 0) {
     top_->mode_i = static_cast<std::uint8_t>(mode);
+    top_->disp_offset_i = p.disp_offset;
     top_->disp_min_i = p.disp_min;
     top_->disp_max_i = p.disp_max;
-    top_->texture_min_i = p.texture_min;
-    top_->score_min_i = p.score_min;
-    top_->ambiguity_min_i = p.ambiguity_min;
+    top_->uniqueness_i = p.uniqueness;
+    top_->lr_max_diff_i = p.lr_max_diff;
     top_->reliability_min_i = p.reliability_min;
   }
 
@@ -161,11 +165,19 @@ class CoreBench {
     idle();
     clock();
   }
+  // CTRL.SOFT_RESET: one clock high, as the register block pulses it.
+  void soft_reset() {
+    idle();
+    top_->soft_reset_i = 1;
+    clock();
+    top_->soft_reset_i = 0;
+  }
   void drain(int cycles = 400) {
     for (int i = 0; i < cycles * kPasses; ++i) idle_clock();
   }
   std::vector<Result> take_results() { return std::exchange(results_, {}); }
   std::uint64_t cycles() const { return cycles_; }
+  int results_in_flush() const { return results_in_flush_; }
   Vtb_stereo_core& io() { return *top_; }
 
  private:
@@ -179,6 +191,8 @@ class CoreBench {
   void clock() {
     top_->clk_i = 1;
     top_->eval();
+    // A result while flush_o is high would be taken by the formatter as the new frame's.
+    if (top_->result_valid_o && top_->flush_o) ++results_in_flush_;
     if (top_->result_valid_o) {
       const std::uint32_t r = top_->result_o;
       results_.push_back({static_cast<std::uint16_t>(r >> 16), static_cast<std::uint8_t>(r >> 8),
@@ -194,13 +208,14 @@ class CoreBench {
   std::unique_ptr<Vtb_stereo_core> top_;
   std::vector<Result> results_;
   std::uint64_t cycles_ = 0;
+  int results_in_flush_ = 0;
 };
 
 // Compares the results of one frame (raster order over the computed pixels) with the model.
 int compare(const std::vector<Result>& got, const Pair& f, const hls::EngineParams& params,
             const char* what) {
   const hls::DisparityFrame want = hls::compute_disparity(f.left, f.right, params, kWindow);
-  const int r = kWindow / 2;
+  const int r = kReach;
   const std::size_t expected = static_cast<std::size_t>(kWidth - 2 * r) * (kHeight - 2 * r);
   EXPECT_EQ(got.size(), expected) << what;
   int mismatches = 0;
@@ -271,7 +286,7 @@ TEST(RtlCore, BackToBackFramesKeepTheirParameters) {
   }
   bench.drain();
   const std::vector<Result> all = bench.take_results();
-  const std::size_t per = static_cast<std::size_t>(kWidth - kWindow + 1) * (kHeight - kWindow + 1);
+  const std::size_t per = static_cast<std::size_t>(kWidth - 2 * kReach) * (kHeight - 2 * kReach);
   ASSERT_EQ(all.size(), 3 * per);
   for (int k = 0; k < 3; ++k) {
     const std::vector<Result> one(all.begin() + static_cast<std::ptrdiff_t>(k * per),
@@ -305,6 +320,69 @@ TEST(RtlCore, ResynchronizesAfterBrokenFrames) {
   bench.send(b, 0.0, 1);
   bench.drain();
   EXPECT_EQ(compare(bench.take_results(), b, p, "after a short line"), 0);
+  EXPECT_EQ(bench.results_in_flush(), 0);
+}
+
+// Mode 1 (left luma for every pixel, through the left-right delay too) after a mode-0 frame
+// and before a mode-2 frame (nothing), back to back: every pixel in order, nothing more.
+TEST(RtlCore, LumaAndPatternModesBetweenDisparityFrames) {
+  const std::uint64_t seed = stereowalk::rtl_test::test_seed(36);
+  std::mt19937_64 rng(seed);
+  CoreBench bench(seed);
+  const Pair a = synthetic_pair(rng), b = synthetic_pair(rng);
+  const hls::EngineParams p = random_params(rng);
+  bench.set_params(p, 0);
+  bench.send(a, 0.0, 0);
+  bench.set_params(p, 1);
+  bench.send(b, 0.0, 0);
+  bench.set_params(p, 2);
+  bench.send(a, 0.0, 0);
+  bench.set_params(p, 0);
+  bench.send(b, 0.0, 0);
+  bench.drain();
+  std::vector<Result> all = bench.take_results();
+  const std::size_t per = static_cast<std::size_t>(kWidth - 2 * kReach) * (kHeight - 2 * kReach);
+  const std::size_t luma = static_cast<std::size_t>(kWidth) * kHeight;
+  ASSERT_EQ(all.size(), 2 * per + luma);
+  EXPECT_EQ(compare({all.begin(), all.begin() + static_cast<std::ptrdiff_t>(per)}, a, p, "mode 0"), 0);
+  int bad = 0;
+  for (std::size_t i = 0; i < luma; ++i) {
+    const Result& r = all[per + i];
+    const std::uint32_t v = (std::uint32_t{r.disparity16} << 16) | (r.reliability << 8) | r.flags;
+    if (v != b.left.data()[i] && ++bad <= 5)
+      ADD_FAILURE() << "luma pixel " << i << ": " << v << " want " << int{b.left.data()[i]};
+  }
+  EXPECT_EQ(bad, 0);
+  EXPECT_EQ(compare({all.begin() + static_cast<std::ptrdiff_t>(per + luma), all.end()}, b, p,
+                    "mode 0 after 2"),
+            0);
+}
+
+// A soft reset in mid-frame (and one in the drain after a frame's last pixel): the frame is
+// abandoned, the next one is exact, with other parameters.
+TEST(RtlCore, SoftResetInMidFrameResynchronizes) {
+  const std::uint64_t seed = stereowalk::rtl_test::test_seed(35);
+  std::mt19937_64 rng(seed);
+  CoreBench bench(seed);
+  const Pair a = synthetic_pair(rng), b = synthetic_pair(rng);
+  const hls::EngineParams p = random_params(rng), q = random_params(rng);
+  bench.set_params(p);
+  bench.send(a, 0.0, 0, kWidth * (kHeight - 2 * kReach) + 11);  // results in flight
+  bench.soft_reset();
+  bench.drain();
+  (void)bench.take_results();
+  bench.set_params(q);
+  bench.send(b, 0.02, 1);
+  bench.drain();
+  EXPECT_EQ(compare(bench.take_results(), b, q, "after a soft reset"), 0);
+  bench.send(a, 0.0, 0);
+  bench.soft_reset();  // while the last 64 results drain
+  bench.drain();
+  (void)bench.take_results();
+  bench.send(a, 0.0, 0);
+  bench.drain();
+  EXPECT_EQ(compare(bench.take_results(), a, q, "after a soft reset in the drain"), 0);
+  EXPECT_EQ(bench.results_in_flush(), 0);
 }
 
 }  // namespace
