@@ -81,6 +81,7 @@ module stereo_pixel_finish (
   logic                lr_fail_d;
   logic [CostBits-1:0] margin_d;
   logic [ProdBits-1:0] uniq_prod_d;
+  logic                no_second_d;
 
   always_comb begin
     lo          = LB'(disp_offset_i) + LB'(disp_min_i);
@@ -97,6 +98,7 @@ module stereo_pixel_finish (
                   > LB'(lr_max_diff_i);
     margin_d    = second_i - best_i;
     uniq_prod_d = ProdBits'(uniqueness_i) * ProdBits'(second_i);
+    no_second_d = second_i == CostBits'(STEREO_COST_NONE);  // nothing vouches for uniqueness
   end
 
   logic                valid1_q;
@@ -111,6 +113,7 @@ module stereo_pixel_finish (
   logic                lr_fail1_q;
   logic [CostBits-1:0] margin1_q;
   logic [ProdBits-1:0] uniq_prod1_q;
+  logic                no_second1_q;
   logic [7:0]          reliability_min1_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -130,6 +133,7 @@ module stereo_pixel_finish (
     lr_fail1_q         <= lr_fail_d;
     margin1_q          <= margin_d;
     uniq_prod1_q       <= uniq_prod_d;
+    no_second1_q       <= no_second_d;
     reliability_min1_q <= reliability_min_i;
   end
 
@@ -159,6 +163,7 @@ module stereo_pixel_finish (
     margin_scaled = ProdBits'(margin1_q) << STEREO_UNIQUENESS_SHIFT;
     rel = ((margin1_q >> STEREO_RELIABILITY_SHIFT) > CostBits'(255))
           ? 8'd255 : 8'(margin1_q >> STEREO_RELIABILITY_SHIFT);
+    if (no_second1_q) rel = 8'd0;
     flags = truncated1_q ? STEREO_FLAG_TRUNCATED : 8'd0;
     disparity16_d = '0;
     reliability_d = '0;
@@ -170,7 +175,7 @@ module stereo_pixel_finish (
     end else begin
       disparity16_d = num_neg1_q ? base - OutBits'(mag) : base + OutBits'(mag);
       if (lr_fail1_q) flags = flags | STEREO_FLAG_LR_MISMATCH;
-      if (margin_scaled <= uniq_prod1_q) flags = flags | STEREO_FLAG_AMBIGUOUS;
+      if (no_second1_q || margin_scaled <= uniq_prod1_q) flags = flags | STEREO_FLAG_AMBIGUOUS;
       reliability_d = rel;
       // TRUNCATED is informational: the checks guard such a pixel as any other.
       if ((flags & ~STEREO_FLAG_TRUNCATED) == 8'd0 && rel >= reliability_min1_q)
