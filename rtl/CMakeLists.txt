@@ -1,4 +1,4 @@
-# The RTL of the stereo engine (issue 3), first slice: the per-pixel arithmetic blocks.
+# The RTL of the stereo engine.
 #
 # hls_cpp/tools/gen_hw_tables turns fixed_point.hpp into the Verilog view of the formats, at
 # build time, into ${STEREOWALK_HW_TABLES_DIR}:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The random-world evaluation of issue 7: `stereowalk nav --world random --seed N` for seeds
+# The random-world evaluation: `stereowalk nav --world random --seed N` for seeds
 # FIRST .. FIRST+COUNT-1, two at a time, one JSON line per run in OUT/runs.jsonl, and a summary:
 # reached (of the worlds whose goal the true world lets a robot reach), collisions, walked path
 # against the shortest collision-free path, the ends of the unreachable ones, frames per second.

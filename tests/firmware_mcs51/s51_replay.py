@@ -105,7 +105,7 @@ def run_s51(args, exchanges, fpga_image, answer_bytes):
     s51's console is not reliable while that is on, hence no interaction). Meanwhile this
     script plays the host: an exchange's bytes into the FIFO, then wait until the answer's
     delimiter is in the output file, then the next. So requests arrive at simulated times
-    that depend on this machine's load, against the tick interrupt too; no command replayed
+    that depend on the host's load, against the tick interrupt too; no command replayed
     here depends on time. The run ends at a breakpoint: hal_uart_send entered for the last
     byte the host build sent (its count); a few more steps send it, `state` reports the
     stack's high-water mark, and s51 quits."""

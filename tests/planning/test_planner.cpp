@@ -74,7 +74,7 @@ std::vector<double> dijkstra(const mapping::GridMap& map, const std::vector<std:
 // 1e-4, or the precision the file prints the length with when that is coarser).
 // AcrosstheCape (768 x 768, 2940 problems) takes 50 s: ctest runs every 7th of its problems;
 // `stereowalk plan --map tests/data/movingai/AcrosstheCape.map --scen ... --no-potential` runs
-// them all (the closing note of issue 6 gives the figures).
+// them all and prints the figures.
 class MovingAi : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
 
 TEST_P(MovingAi, EveryProblemAtItsOptimalLength) {
