@@ -47,12 +47,14 @@ Eigen::Isometry3d slip(double yaw, const Eigen::Vector2d& shift, const Eigen::Ve
 
 // Twelve random scenes; the camera steps 5 cm forward and turns with the head's pan between the
 // views (as on a walk), and the robot slips by up to 0.8 degree and 4 mm about its landed foot.
-// Every accepted registration finds the turn within 0.45 degree and their RMS is within 0.2
-// degree (under half the slip's own sigma, 0.5 degree), and at least two thirds of the scenes are
+// Every accepted registration finds the turn within 0.45 degree and their RMS is within 0.17
+// degree (a third of the slip's own sigma, 0.5 degree), and at least two thirds of the scenes are
 // accepted (the rest see too few depth edges). What limits it is where the engine puts a depth
 // edge: the census engine's 9x9 window of 7x7 codes reaches 7 px and fattens the foreground more
-// than the 7x7 correlation window before it (seed 20261220: RMS 0.184 degree, worst 0.42; with
-// correlation 0.10 and 0.25); 0.2 degree is 0.7 px at fx = 200.
+// than the 7x7 correlation window before it, and a turn and a sideways shift move those edges
+// nearly alike (seeds 20261220 and 1-8: RMS 0.077-0.148 degree, 0.110 on average; without the
+// shift's prior 0.101-0.182, 0.142; the correlation engine without it 0.10); 0.17 degree is 0.6 px
+// at fx = 200.
 TEST(ViewRegistration, FindsTheSlipOfAStepInRandomScenes) {
   const std::uint64_t seed = stereowalk::test::test_seed(20261220);
   std::mt19937_64 rng(seed);
@@ -92,7 +94,7 @@ TEST(ViewRegistration, FindsTheSlipOfAStepInRandomScenes) {
               accepted ? std::sqrt(sum_sq / accepted) / kDeg : 0.0);
   EXPECT_GE(accepted, 2 * kScenes / 3) << "seed " << seed;
   if (accepted > 0) {
-    EXPECT_LT(std::sqrt(sum_sq / accepted), 0.2 * kDeg) << "seed " << seed;
+    EXPECT_LT(std::sqrt(sum_sq / accepted), 0.17 * kDeg) << "seed " << seed;
   }
 }
 
@@ -127,6 +129,14 @@ TEST(ViewRegistration, RefusesWrongSizesAndSettings) {
                std::invalid_argument);
   s = {};
   s.max_yaw = -1;
+  EXPECT_THROW(perception::register_views(good, pose, good, pose, camera, {0, 0}, s),
+               std::invalid_argument);
+  s = {};
+  s.shift_sigma = 0;
+  EXPECT_THROW(perception::register_views(good, pose, good, pose, camera, {0, 0}, s),
+               std::invalid_argument);
+  s = {};
+  s.shift_prior = -0.001;
   EXPECT_THROW(perception::register_views(good, pose, good, pose, camera, {0, 0}, s),
                std::invalid_argument);
   // A flat disparity (one wall, square on) has no edge: nothing to register, no throw.

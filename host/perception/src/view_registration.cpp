@@ -77,7 +77,7 @@ ViewRegistration one_way(const Plane<float>& disparity_a, const Eigen::Isometry3
   const double umax = camera.image_width - 1.0, vmax = camera.image_height - 1.0;
   const double fb = camera.fx * camera.baseline;
   const float tau = s.truncation;
-  // The mean truncated residual at a turn and shift. Given a bound (a search's best so far),
+  // The mean truncated residual at a turn and shift, plus the shift's prior. Given a bound (a search's best so far),
   // it stops as soon as the sum shows the cost will exceed it (the terms are >= 0), and returns
   // infinity then: the search picks the same best, and most candidates far from it cost a
   // fraction of the points. (The margin keeps the rounding of the mean out of the choice.)
@@ -87,7 +87,8 @@ ViewRegistration one_way(const Plane<float>& disparity_a, const Eigen::Isometry3
         (correction_of(yaw, shift, pivot) * world_from_b).inverse() * world_from_a;
     const Eigen::Matrix3d r = b_from_a.linear();
     const Eigen::Vector3d t = b_from_a.translation();
-    const double stop = bound * static_cast<double>(a.size()) * (1 + 1e-9);
+    const double prior = s.shift_prior * shift.squaredNorm() / (s.shift_sigma * s.shift_sigma);
+    const double stop = (bound - prior) * static_cast<double>(a.size()) * (1 + 1e-9);
     Evaluation e;
     double sum = 0;
     for (const Eigen::Vector3d& p : a) {
@@ -111,7 +112,7 @@ ViewRegistration one_way(const Plane<float>& disparity_a, const Eigen::Isometry3
       const float predicted = static_cast<float>(fb / q.z());
       sum += std::isnan(measured) ? tau : std::min(std::abs(predicted - measured), tau);
     }
-    e.cost = sum / static_cast<double>(a.size());
+    e.cost = sum / static_cast<double>(a.size()) + prior;
     return e;
   };
 
@@ -211,10 +212,10 @@ ViewRegistration register_views(const Plane<float>& disparity_a,
   if (!(s.max_yaw >= 0) || !(s.max_shift >= 0) || !(s.coarse_yaw_step > 0) ||
       !(s.fine_yaw_step > 0) || !(s.fine_shift_step > 0) || !(s.coarse_shift_step > 0) ||
       !(s.truncation > 0) || s.max_points < 1 || !(s.peak_probe > 0) || !(s.edge_jump > 0) ||
-      s.edge_reach < 1)
+      s.edge_reach < 1 || !(s.shift_sigma > 0) || !(s.shift_prior >= 0))
     throw std::invalid_argument(
-        "register_views: steps, truncation, max_points and peak_probe must be positive, "
-        "the searched ranges >= 0");
+        "register_views: steps, truncation, max_points, peak_probe and shift_sigma must be "
+        "positive, the searched ranges and shift_prior >= 0");
 
   const ViewRegistration forward =
       one_way(disparity_a, world_from_a, disparity_b, world_from_b, camera, pivot, s);

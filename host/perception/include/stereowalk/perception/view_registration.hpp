@@ -36,6 +36,13 @@ struct ViewRegistrationSettings {
   double max_shift = 0.006;
   double coarse_shift_step = 0.005;
   double fine_shift_step = 0.001;
+  // The foot's slip as a prior: the cost rises by shift_prior pixels at a shift of shift_sigma
+  // metres (quadratically). What moves the image sideways is nearly the same for a turn and a
+  // shift, so the best of the truncated residuals alone often pairs a wrong turn with a wrong
+  // shift; the prior settles the trade on the small shifts feet make (measured on 9 x 12 random
+  // scenes with the census engine: RMS of the turn 0.142 -> 0.110 degree).
+  double shift_sigma = 0.003;
+  double shift_prior = 0.005;
   double fine_yaw_step = 0.0002;
   float truncation = 1.0f;     // pixels of disparity: a residual costs at most this
   // Frame A's points used: those within edge_reach pixels along their row of a disparity at
@@ -61,7 +68,7 @@ struct ViewRegistration {
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();   // metres, world x and y
   Eigen::Vector2d pivot = Eigen::Vector2d::Zero();
   int points = 0;       // of A's, used
-  double cost = 0;      // mean truncated residual at the best pose, pixels
+  double cost = 0;      // mean truncated residual at the best pose, plus the prior, pixels
   double peak = 0;      // mean cost rise at +- peak_probe from the best turn, pixels
   double disagreement = 0;  // radians between the turns found both ways (0: one way only)
   // The correction in the world: X -> R(yaw) (X - pivot) + pivot + shift, on the floor.
