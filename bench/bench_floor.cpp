@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Time per 352x288 frame of the host's floor stage on the default scene (matched by the engine
 // model): disparity to points, the speckle and edge-band filters, the randomized Hough
 // transform (with and without the least-squares refinement), classification, all of it

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The egocentric occupancy grid per frame: one update from ~60k classified points (a 352x288
 // frame's worth over a 60-degree view, within the 2 m range), one move that shifts the grid by a
 // cell in x and y (the torus offset plus the border rows and columns that enter), and a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One A* plan on the paper's 100 x 100 grid (4 cm cells) with the potential field, the field
 // itself, and one plan without it; on a cluttered random map, corner to corner.
 // Run: build/release/bench/bench_plan

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Time per 352x288 frame at 64 disparities: the bit-accurate model (1 and all threads) beside
 // OpenCV's StereoBM (same window) on the same rendered images; the model's rectifier (one
 // camera's image through a grid) beside OpenCV's bilinear remap with full float maps.

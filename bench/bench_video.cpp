@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The host's BT.656 decoder on one 352x288 disparity frame (the mode-2 test pattern: every pixel
 // word carries payload), pushed as one span (runs of pixel words decoded at once) and a byte at
 // a time (every byte through the full checks).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The stereo board's microcontroller firmware (C99, 8-bit) and the link protocol it shares with
 # the host.
 #

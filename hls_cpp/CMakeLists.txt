@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The bit-accurate fixed-point model of the stereo engine (the specification the RTL matches).
 add_library(stereowalk_hls src/stereo_model.cpp src/rectify.cpp)
 target_include_directories(stereowalk_hls PUBLIC include)

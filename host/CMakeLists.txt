@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_subdirectory(io)
 add_subdirectory(video)
 add_subdirectory(link)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The register map: stereo_regs.toml is the single source; gen_regmap.py turns it, at build time,
 # into the Verilog, C99 (firmware), C++17 (model, host) and Markdown views under
 # ${CMAKE_CURRENT_BINARY_DIR}/generated/stereowalk/regmap/.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Register-map generator of the stereo engine.
 
 Reads the register map (stereo_regs.toml), validates it, and writes any of:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The RTL of the stereo engine.
 #
 # hls_cpp/tools/gen_hw_tables turns fixed_point.hpp into the Verilog view of the formats, at

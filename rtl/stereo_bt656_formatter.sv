@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The engine's video output: frames as a BT.656-style stream of 8-bit samples, four per clock
 // (docs/video-format.md is the specification; host/video's encode_frame emits the same bytes).
 //

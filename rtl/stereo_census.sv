@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Stage 1 of hls_cpp/README.md for one camera: the 7x7 census code of every pixel
 // (hls::census_code). Bit k compares the k-th neighbour of the window (raster order over
 // dy = -3..3, dx = -3..3, centre skipped) with the centre: 1 when the neighbour is brighter.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stereo engine's datapath: from the input pixels (raster order, one element each) to one
 // result per pixel, bit for bit hls::compute_disparity (hls_cpp/README.md).
 //

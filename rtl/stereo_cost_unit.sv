@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One disparity unit of stage 2 (hls_cpp/README.md): the Hamming distance of a left census code
 // and the right code d columns to its left, summed over the window's Window rows per column
 // (column sums in a RAM of one word per column) and over Window columns along the row (a running

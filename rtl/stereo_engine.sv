@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stereo FPGA: camera input, block-matching datapath, register block on the
 // microcontroller bus, and the BT.656-style video output (docs/video-format.md).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Camera-side input: registers the left/right luma pair with its frame and line markers, checks
 // the frame geometry, and hands the core one element per pass of each pixel.
 //

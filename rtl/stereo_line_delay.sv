@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Delays the left and right pixel streams by Lines lines of Width pixels: out_o is the pair
 // that entered Lines * Width accepted pixels before the current one (the row leaving the
 // matching window). One block RAM used read-first as a circular buffer: the word at the

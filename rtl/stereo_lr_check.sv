@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Stage 5 of hls_cpp/README.md: the right view's best unit at the match of every left pixel,
 // computed from the left pixels' own costs (a diagonal of the cost volume), and the delay that
 // lets each left pixel wait for it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The 8051's external-memory bus (MOVX) to the register bus of stereo_regs.
 //
 // /CS, /RD and /WR are asynchronous to clk_i; each passes a two-flop synchronizer. A bus cycle

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Stage 3 of hls_cpp/README.md: over the costs of one pixel's units (a unit outside the searched
 // range holds STEREO_COST_NONE, which no real cost reaches), the best unit (the smallest index
 // of the smallest cost), its neighbours' costs and the second candidate: the smallest cost of a

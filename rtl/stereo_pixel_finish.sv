@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Stages 4 and 6 of hls_cpp/README.md, bit for bit hls::finish_pixel(search, last_d,
 // right_best_d, params): BORDER when fewer than three levels were searched, TRUNCATED when the
 // search stopped before hi, RANGE_EDGE at an end of the range; otherwise the equiangular

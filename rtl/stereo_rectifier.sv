@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The rectifier (hls_cpp/README.md "Stage 0"), bit for bit hls::rectify for both cameras: per
 // output pixel a source coordinate interpolated from the 4 grid nodes of its cell
 // (rect_source), then a bilinear sample of the raw image (rect_sample) with the columns clamped

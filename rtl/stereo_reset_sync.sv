@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reset synchronizer: asynchronous assert, synchronous release. rst_no falls as soon as rst_ni
 // falls (no clock needed) and rises on the second rising edge of clk_i after rst_ni rose, so
 // that every flop leaves reset in the same cycle, never close to a clock edge.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The engine (register defaults), OpenCV StereoBM and StereoSGBM on both Middlebury data sets in
 # tests/data (`stereowalk evaluate --dataset DIR --json`), written as docs/accuracy.md: a table
 # per set (every scene and the total) and its sparsification plot in docs/images/.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Configures (once) and builds one preset (default: release). Usage: scripts/build.sh [PRESET]
 # Quiet on success apart from compiler warnings; the full log on failure.
 set -euo pipefail

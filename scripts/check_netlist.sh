@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Synthesizes the camera input + datapath (tests/rtl/tb_stereo_core.sv) with Yosys at a small
 # size, verilates the gate-level netlist and runs tests/rtl/test_core.cpp against it: checks
 # that Yosys reads the RTL as Verilator does (bit-exact with the model after synthesis too).

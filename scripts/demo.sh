@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The main job: installs what is missing, builds, and walks the simulated robot across the
 # ROBODEX stage (the paper's figure 10) seeing only through the simulated stereo board with the
 # Verilated RTL as its FPGA. Usage: scripts/demo.sh [OUT_DIR=out/demo] [ENGINE=rtl]

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs the Debian packages stereowalk needs, only those that are missing; quiet when all are there.
 set -euo pipefail
 # sdcc-ucsim: the s51 simulator that runs the 8051 firmware image in tests/firmware_mcs51.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Scores the stereo model, OpenCV StereoBM and StereoSGBM (same window and range) on the
 # Middlebury pairs in tests/data/middlebury (non-occluded pixels) and prints a Markdown table.
 # Usage: scripts/eval_middlebury.sh [--config FILE.json] > table.md

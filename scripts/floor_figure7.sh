@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The paper's figure 7: the floor extracted by randomized Hough transform in random rendered
 # scenes, the simulated robot's joint sensors off by +-2 degrees each, scored against ground
 # truth by range band, beside the plane kinematics alone gives. Prints the table and writes

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Fuzzes the firmware's serial link with libFuzzer: firmware/src (C) on the test board of
 # tests/firmware (FPGA registers, two camera sensors), oracle in tests/firmware/fuzz_link.hpp.
 # Builds with clang (-fsanitize=fuzzer,address,undefined) in a temporary directory, runs on a copy

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Lints the RTL: `verilator --lint-only -Wall` on every rtl/*.sv and on the generated register
 # block stereo_regs.sv (each file's module as the top, its submodules found in rtl/ and the
 # generated dir), then Yosys generic synthesis of stereo_pixel_finish, stereo_regs,

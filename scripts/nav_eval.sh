@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The random-world evaluation: `stereowalk nav --world random --seed N` for seeds
 # FIRST .. FIRST+COUNT-1, two at a time, one JSON line per run in OUT/runs.jsonl, and a summary:
 # reached (of the worlds whose goal the true world lets a robot reach), collisions, walked path

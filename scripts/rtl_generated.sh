@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Sourced by the RTL scripts: rtl_generated_dir ROOT NAME [DIR] prints the absolute path of the
 # directory with the generated RTL files (stereo_fixed_point.vh,
 # stereo_regs.vh, stereo_regs.sv). Without DIR: build/release/rtl/generated, configured and

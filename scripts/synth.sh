@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Resource estimate of the whole FPGA: Yosys 0.23 `synth_xilinx -family xc7` (7-series) of
 # stereo_engine at its default parameters; writes docs/resources.md (generated; do not edit):
 # resources, per-module breakdown, memory mapping, DSP pipelining, logic depth (`ltp`) and the

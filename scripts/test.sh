@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs what is missing, builds, and runs the whole test suite. Usage: scripts/test.sh [PRESET]
 # Prints how long each phase took (CI keeps the whole run well under 20 minutes).
 set -euo pipefail

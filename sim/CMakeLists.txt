@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_subdirectory(scene)
 add_subdirectory(robot)
 add_subdirectory(eval)

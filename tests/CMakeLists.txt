@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 include(GoogleTest)
 
 # Tests count pixels in longs and report ratios as doubles: -Wconversion there is noise.
@@ -11,6 +12,11 @@ target_link_libraries(stereowalk_reference PUBLIC stereowalk_hls PRIVATE stereow
 
 # Test data copied from ../shared/data (see tests/data/README.md for sources and citations).
 set(STEREOWALK_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# Every tracked source file carries its licence line (scripts/spdx.py --fix adds it).
+add_test(NAME repository.spdx_headers
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/spdx.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(repository.spdx_headers PROPERTIES SKIP_RETURN_CODE 77)
 
 add_subdirectory(regmap)
 add_subdirectory(hls)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* The camera sensors on the SCCB bus (regmap/camera_regs.toml): range checks before every
  * write, and the 1 ms a sensor needs after CTRL.SOFT_RESET, during which requests for it get
  * LINK_NACK_BUSY instead of going out on a bus it would not answer. */

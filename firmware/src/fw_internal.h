@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* Shared between the firmware's source files; not part of its interface. */
 #ifndef FW_INTERNAL_H
 #define FW_INTERNAL_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* Executes link requests (stereowalk/link/link_protocol.h) and sends the responses. Every value
  * is checked against the register maps (stereo_regs.h, camera_regs.h, generated from regmap/)
  * before anything is written; a request either runs whole or is refused with a NACK. */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* UART receive: the interrupt fills a ring buffer; the main loop assembles frames up to each
  * 0x00 delimiter and hands them to fw_link. A frame that had a UART error, lost a byte to a
  * full ring, or grew past LINK_ENCODED_MAX is dropped whole, and reception resumes clean at

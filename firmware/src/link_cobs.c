@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* Consistent Overhead Byte Stuffing (Cheshire and Baker, 1999): no 0x00 in the encoded bytes,
  * so 0x00 can end a frame. */
 #include "stereowalk/link/link_protocol.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* CRC-16/CCITT-FALSE without a table: the byte-at-a-time form of the 0x1021 polynomial (a few
  * shifts and XORs per byte, so an 8051 keeps up with 115200 baud and needs no code table). */
 #include "stereowalk/link/link_protocol.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writes the hardware view of hls_cpp's fixed-point formats, so that the RTL takes every number
 // from fixed_point.hpp and none is written by hand:
 //   stereo_fixed_point.vh   Verilog localparams (no include guard: `include it inside each module)

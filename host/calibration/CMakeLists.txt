@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Stereo calibration from checkerboard pairs (OpenCV calib3d; cv::Mat inside only, Eigen and
 # Plane at the interface) and the ideal rectification of a calibrated pair.
 add_library(stereowalk_calibration STATIC src/calibration.cpp)

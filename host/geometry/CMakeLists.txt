@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The host's stereo camera: camera.yaml (cv::FileStorage, the only OpenCV use here), the lens
 # model (distortion, raw pixel <-> ray, rectified -> raw) and
 # disparity to 3D points (Eigen).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # File I/O of images, disparity maps, colour maps and point clouds (PLY); the only place cv::Mat
 # meets the core types.
 add_library(stereowalk_io src/image_io.cpp src/pfm.cpp src/ply.cpp src/atomic_file.cpp)

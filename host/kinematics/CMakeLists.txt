@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The Kinematics module (paper, section III.B): the humanoid's kinematic model (forward and leg
 # inverse kinematics), the floor as the joint angles put it, frame synchronization of images and
 # joint samples, and step odometry. Pure host code: Eigen (and geometry::Plane3d).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The host's side of the serial parameter link: the client, and byte streams (a serial device;
 # the simulated board in sim/board is another).
 add_library(stereowalk_link STATIC src/link_client.cpp src/serial_port.cpp)

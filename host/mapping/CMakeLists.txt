@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The egocentric occupancy grid (paper, section VI), registration of a frame against it (the
 # odometry's correction, beyond the paper), the dense GridMap it hands the planner, and
 # map files: ROS map_server YAML + PGM, PNG pictures in the style of the paper's figure 11.

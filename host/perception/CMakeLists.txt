@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The floor by randomized Hough transform, the classification of 3D points, the filters of
 # wrong disparities (speckles, edge bands of foreground fattening) and the registration of two
 # views (Eigen only).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Path planning (A* on the potential field, shortcuts), head motion, and the MovingAI benchmark
 # files. On mapping::GridMap; no OpenCV.
 add_library(stereowalk_planning STATIC src/planner.cpp src/head_motion.cpp src/movingai.cpp)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The rectification map for the FPGA: OpenCV's full maps (calib3d's initUndistortRectifyMap,
 # cv::Mat inside this library only) compressed into the engine's grid, the map file, and its
 # upload through the serial link.

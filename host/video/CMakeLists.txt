@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The engine's BT.656-style video output (docs/video-format.md): reference encoder and decoder.
 # Pure host code: only the model's plain types (Plane, DisparityFrame, EngineParams, Flag).
 add_library(stereowalk_video src/bt656.cpp)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The simulated stereo board.
 #   stereowalk_fpga_registers  the FPGA's register block as software (FpgaRegisters): the
 #                              co-simulation's expectation of the RTL, the firmware tests' FPGA

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The camera sensor model: the registers of regmap/camera_regs.toml behind an SCCB interface, the
 # sensor's response to the rendered scene (gain, exposure, white balance under a tinted
 # illuminant, read noise) and its automatic gain and white balance.

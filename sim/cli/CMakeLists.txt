@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The one user-facing binary: `stereowalk <subcommand>`.
 # Parameter files (JSON of register values), shared by the binary and the tests.
 add_library(stereowalk_engine_config STATIC engine_config.cpp)

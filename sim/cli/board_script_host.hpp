@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A link script's sleeps and frame waits as simulated time on the board.
 #pragma once
 

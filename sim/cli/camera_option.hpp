@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `--camera camera.yaml` (match, cosim, nav): the calibration's rectification compressed into
 // the engine's grid, checked against the engine's band, for the chosen engine to apply.
 #pragma once

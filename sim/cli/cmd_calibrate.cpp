@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk calibrate`: the stereo head's calibration from checkerboard pairs
 // (left_<id>.png / right_<id>.png, as `render --checkerboard` writes them) into camera.yaml.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk cosim`: the Verilated engine RTL against the model, frame by frame.
 #include <cstdio>
 #include <filesystem>

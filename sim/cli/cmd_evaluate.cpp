@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk evaluate`: the model and OpenCV's StereoBM / StereoSGBM against ground truth, on
 // one pair or on every scene of a data set folder (with the engine's sparsification).
 #include <algorithm>

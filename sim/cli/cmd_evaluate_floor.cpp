@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk evaluate-floor`: the floor extraction against ground truth over random scenes with
 // miscalibrated joint sensors, as the paper's figure 7 (histograms of floor pixels' distance
 // from the plane by range), beside the kinematics-only plane.

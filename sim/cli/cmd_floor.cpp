@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk floor`: the floor plane of one disparity image by randomized Hough transform, and
 // every point classified (floor, obstacle, hole, overhead), optionally written as a PLY cloud.
 #include <chrono>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk link`: the host's link client against the simulated board (the firmware as the
 // microcontroller, the FPGA (Verilated RTL or model engine), the camera sensors), applying a
 // script.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk match`: run the stereo engine on an image pair and write its outputs.
 #include <algorithm>
 #include <chrono>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk nav`: the closed navigation loop on a world (the paper's section VIII): the robot
 // walks to the goal seeing only through the simulated stereo head.
 #include <cmath>

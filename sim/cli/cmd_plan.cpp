@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk plan`: A* on the potential field (paper, section VII) on a MovingAI .map or a ROS
 // map_server map, one start/goal pair or every problem of a MovingAI scenario file.
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk rectify-map`: a calibration's rectification as the FPGA loads it (the map file,
 // SWRECT01: the engine's grid for both cameras), with the error of the compression.
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk render`: a simulated stereo pair with exact ground truth, from a named scene or
 // a random one, by the ideal rectified pair or (--real-cameras) by real, distorted cameras; or
 // (--checkerboard) a calibration target seen from many poses, for `stereowalk calibrate`.

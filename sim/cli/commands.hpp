@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Subcommands of the `stereowalk` binary. Each add_* registers its options and its callback.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Loading the engine's parameter set from a JSON file of register values.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Link scripts (`stereowalk link --script`, `stereowalk cosim --link-script`): one command a
 // line, checked whole before anything is sent.
 //

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Co-simulation of the engine RTL (Verilator) against the model.
 
 # ---- stereowalk_cosim_bus: the 8051 bus driver (header-only) ------------------------------------

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Accuracy metrics against ground truth, sparsification, the OpenCV baselines (StereoBM,
 # StereoSGBM), stereo data set folders (dataset.yaml) and plots (PNG: histograms, sparsification).
 add_library(stereowalk_eval src/metrics.cpp src/opencv_baselines.cpp src/histogram_plot.cpp

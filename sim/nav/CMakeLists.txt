@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The stereo head of the loop (StereoHead): the simulated board, with the model engine or the
 # Verilated RTL (in builds with STEREOWALK_RTL, through stereowalk_board) as its FPGA. A target
 # of its own, so that its tests need none of the loop's host stack.

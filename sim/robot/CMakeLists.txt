@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The simulated humanoid: true pose and joint angles while walking in discrete steps, the head,
 # and its sensors as the host receives them (late, jittered, lost), deterministic from a seed.
 add_library(stereowalk_robot src/robot.cpp)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The simulated world: textured floor, boxes, walls and decals, the stereo head, and a ray-cast
 # renderer producing stereo pairs with exact ground truth.
 add_library(stereowalk_scene

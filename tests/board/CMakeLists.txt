@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The simulated board end to end: the host's link client over the UART, the firmware as the
 # microcontroller, the FPGA (the model engine; with STEREOWALK_RTL also the Verilated RTL) and
 # the camera sensors.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The serial parameter link end to end on the simulated board: the host's client talks over a
 // 115200-baud UART to the firmware, which drives the Verilated FPGA's bus pins and the camera
 // sensors' SCCB bus, while frames stream through the FPGA and are checked against the model.

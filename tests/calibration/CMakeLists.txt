@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Stereo calibration on rendered checkerboards (the simulator's real cameras as the truth), the
 # rectification it gives, and the refusal of bad input.
 add_executable(test_calibration test_calibration.cpp)

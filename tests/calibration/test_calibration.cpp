@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // calibration::calibrate on checkerboards rendered with the simulator's real cameras: what it
 // recovers against the truth (scene::true_calibration), rows after rectifying pairs it did not
 // see, and bad input refused with the input named.

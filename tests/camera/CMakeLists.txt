@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Camera sensor model: registers and SCCB behaviour, the image model against closed forms, AGC,
 # AWB and read noise.
 include(GoogleTest)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sensor's image model against closed forms computed here, independently of the model's
 // code: exact integer expectations where gain and exposure are powers-of-two fractions, and a
 // half-level bound where the white balance's tint is not.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sensor's own control loops: automatic gain towards AGC_TARGET and grey-world white
 // balance, read back over SCCB as the firmware would.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sensor's registers and SCCB behaviour against regmap/camera_regs.toml.
 #include <cstdint>
 #include <stdexcept>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The `stereowalk` binary as a user meets it: outputs, --json, and every bad-input case
 // (one clear message, exit status 2, nothing written and nothing already there changed).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk evaluate --dataset` on both real data sets in tests/data (slow: every scene through
 // the engine, StereoBM and StereoSGBM), with the register defaults. Checks that every number in
 // evaluate.json is eval::evaluate_disparity on the files it wrote, then the engine's goals against

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Rectification grids for tests: a barrel-like bend with a row shift, sources up to a few
 // pixels from the output pixel (within the default band).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs a command line the way a user's shell does and captures what it prints.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The seed of a randomized test: STEREOWALK_TEST_SEED if set, else the test's fallback; always
 // printed so that a failure can be repeated.
 #pragma once

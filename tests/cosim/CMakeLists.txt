@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The engine RTL through all its ports against the model (slow: a 352x288 frame is ~100k clocks).
 add_executable(test_engine_cosim test_engine_cosim.cpp)
 target_link_libraries(test_engine_cosim PRIVATE stereowalk_cosim stereowalk_scene stereowalk_io

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `stereowalk cosim` and `stereowalk match --engine rtl` as a user meets them.
 #include <filesystem>
 #include <fstream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The whole engine (rtl/stereo_engine.sv, Verilated) through its camera port, microcontroller
 // bus and video stream, decoded by the host's decoder, against the model on every pixel:
 // rendered scenes, Middlebury pairs cropped/padded to the engine's size, noise, black, white and

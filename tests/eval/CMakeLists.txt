@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The stereo metrics: sparsification against its brute-force twin, pooled metrics.
 add_executable(test_eval test_sparsification.cpp test_metrics.cpp)
 target_link_libraries(test_eval PRIVATE stereowalk_eval stereowalk_hls GTest::gtest_main

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Pooled metrics: two images pooled score as the one image made of both side by side.
 #include <gtest/gtest.h>
 

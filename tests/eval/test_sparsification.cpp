@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Sparsification (sim/eval/sparsification.hpp) against a brute-force twin: each pixel's share of
 // a selection computed on its own from how many pixels rank above it and how many tie with it.
 #include <gtest/gtest.h>

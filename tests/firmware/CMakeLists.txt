@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The firmware (firmware/src through port/host) on a test board: the link protocol, every
 # command, and what bad input gets. The libFuzzer target (fuzz_link.cpp) needs clang and is built
 # by scripts/fuzz_firmware.sh; here its harness replays the seed corpus (fuzz_corpus/) under the

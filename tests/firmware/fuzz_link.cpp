@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: the firmware's receive path and command dispatch on the test board, with
 // the oracle of fuzz_link.hpp. Built by scripts/fuzz_firmware.sh (clang, -fsanitize=fuzzer);
 // without FUZZ_LINK_LIBFUZZER only run_fuzz_input() (for fuzz_link_replay.cpp).

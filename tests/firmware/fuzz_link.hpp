@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The firmware fuzz target's harness (fuzz_link.cpp), for libFuzzer (scripts/fuzz_firmware.sh)
 // and for the corpus replay test (fuzz_link_replay.cpp).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs the fuzz target's harness (fuzz_link.cpp, oracle and all) over the seed corpus with the
 // project's compiler, so that CI checks the harness and the corpus without clang:
 //   fuzz_link_replay DIR

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Writes the fuzz target's seed corpus (tests/firmware/fuzz_corpus/): valid requests of every
 command, NACKed ones, corrupt frames, bursts that overrun the receive ring. Each file is one
 configuration byte (see fuzz_link.hpp) and then the bytes the UART receives. The replay test

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The firmware's test double of the stereo board (header-only: tests/firmware, tests/link and the
 // libFuzzer target of scripts/fuzz_firmware.sh use it):
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The firmware (firmware/src, host port) on a test board: every command's ACK and payload, and
 // what bad input gets: for valid packets, every single-byte corruption and truncation of the
 // encoded frame, wrong LEN, bad CRCs, unknown commands, read-only and out-of-range writes each

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The 8051 image (firmware/port/mcs51): its size against the budget, and its answers to a
 # recorded request stream in the s51 simulator against the host build's (s51_replay.py).
 # requests.hex is gen_requests.py's output (python3 gen_requests.py > requests.hex).

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Writes requests.hex, the recorded request stream of the firmware.mcs51_s51_replay test.
 
     python3 tests/firmware_mcs51/gen_requests.py > tests/firmware_mcs51/requests.hex

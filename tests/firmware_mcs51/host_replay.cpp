@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The host build of the firmware (stereowalk_firmware_host) on a recorded request stream, for
 // firmware.mcs51_s51_replay, which runs the SDCC image on the same stream in s51 and compares.
 //

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """firmware.mcs51_s51_replay: the SDCC image in the s51 simulator answers a recorded request
 stream byte for byte as the host build of the firmware does.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The host's stereo camera: camera.yaml and disparity to 3D points, against the renderer's
 # ground truth.
 add_executable(test_geometry test_stereo_camera.cpp test_lens.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // geometry's lens model: the ray behind a raw pixel inverts the projection to 1e-12, over the
 // whole image of a lens like the simulator's and a stronger one.
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // geometry::StereoCamera: camera.yaml as the renderer writes it, refused files, and points from
 // disparity against the renderer's ground truth (its depth map and its world points).
 #include <cmath>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_executable(test_hls test_fixed_point.cpp test_stereo_model.cpp test_model_accuracy.cpp
   test_rectify.cpp)
 target_link_libraries(test_hls PRIVATE stereowalk_hls stereowalk_reference stereowalk_scene

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stage functions of fixed_point.hpp against brute-force twins written from the definitions
 // of hls_cpp/README.md, exhaustively where the input space allows.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The model against a second implementation of its specification (bit for bit, on rendered
 // scenes and a real photograph), against ground truth on rendered scenes, and against OpenCV's
 // StereoBM on scenes it has never seen. Every test prints what it measured.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The rectifier's stage functions against exact arithmetic, and hls::rectify against its
 // definition: identity, whole-pixel shifts, the band's clamp, garbage grids.
 #include <gtest/gtest.h>

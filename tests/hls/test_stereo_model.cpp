@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The fast model against its direct (brute-force) twin, bit for bit, and the model's contracts.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // io::OutputSet: files appear only at commit; names may hold folders, and files of the same name
 // in different folders do not share a temporary.
 #include <filesystem>

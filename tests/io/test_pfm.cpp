@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // io::read_pfm / write_pfm: round trip, and headers that lie about the data are refused before
 // anything is allocated.
 #include <cmath>

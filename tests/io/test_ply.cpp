@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // io::write_ply / read_ply: a cloud reads back bit for bit; broken files are refused naming the
 // file.
 #include <filesystem>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The Kinematics module: forward and leg inverse kinematics against hand-computed poses, the
 # floor in the camera frame, frame synchronization and odometry against the simulated robot.
 add_executable(test_kinematics

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The floor in the camera frame: sim/scene's nominal head, random camera poses against floor
 // points found by casting pixel rays in the world, and the attitude read from the world axes.
 #include <cmath>

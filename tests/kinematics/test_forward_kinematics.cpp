@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Forward kinematics against poses computed by hand from the model's link lengths, the camera's
 // optical axes, the nominal posture's camera height and pitch, and the leg inverse kinematics
 // as the inverse of the forward kinematics.

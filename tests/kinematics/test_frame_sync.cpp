@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Frame synchronization: hand-built sequences (duplicates, out of order, waiting, 16-bit
 // wraparound) and thousands of frames from the simulated robot, late, jittered and lost, where
 // every pair must be the image's own frame and the counts must equal the ground truth exactly.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Step odometry against the simulated robot's true pose: exact without slip, drifting like a
 // random walk with it.
 #include <algorithm>

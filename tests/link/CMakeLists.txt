@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The host's link client against the firmware's host build, with a line that loses, corrupts
 # and injects frames (no RTL: runs under the sanitizers too).
 add_executable(test_link_client test_link_client.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // link::LinkClient over a faulty line to the firmware (its host build on the firmware tests'
 // TestBoard): lost responses and corrupted requests are retried with the same SEQ and executed
 // once; BUSY is retried with a new SEQ after a wait; stray frames are skipped; a dead line ends

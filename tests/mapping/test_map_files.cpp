@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Map files: map_server YAML + PGM written and read back, hand-written ROS files (negate, P2),
 // refused files, and the figure-11 PNG.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The egocentric occupancy grid: initial state, the Bayesian update and its clamp, the rules of
 // an observation (minimum points, range, classes), eqs. (1)/(2), the torus storage, and a
 // randomized walk against a brute-force world-frame grid.

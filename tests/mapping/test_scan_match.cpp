@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Registration against the grid: a frame seen from a pose off by a known turn and shift is laid
 // back onto the mapped walls (randomized errors, seed printed); a frame of bare floor, of
 // obstacles the map does not hold, or already in place corrects nothing; bad settings.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The robot's stereo head (StereoHead): rendered scenes through the simulated board, one frame at
 # a time, against the model; with STEREOWALK_RTL also the Verilated RTL against the model engine.
 add_executable(test_stereo_head test_stereo_head.cpp)

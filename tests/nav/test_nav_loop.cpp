@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The closed navigation loop on small worlds: it reaches a goal past an obstacle without a
 // collision, ends a walk to a walled-in goal as unreachable, and runs the same on the RTL as on
 // the model engine.

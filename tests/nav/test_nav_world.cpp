@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // World files and random worlds of the navigation loop, and the true clearance its collision
 // metric rests on.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stereo head of the navigation loop: rendered scenes through the simulated board (firmware,
 // serial link, camera sensors, FPGA) one frame at a time. The model engine's frames are the
 // model's bit for bit; the Verilated RTL's (builds with STEREOWALK_RTL) are the model engine's.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The floor by randomized Hough transform and the point classes: synthetic planes, and rendered
 # scenes through the engine model against the renderer's ground truth.
 add_executable(test_perception test_floor.cpp test_edge_filter.cpp test_speckle_filter.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Rendered frames with per-pixel ground truth for the floor tests: the renderer's pair through the
 // bit-accurate engine model, the points the host makes of it (edge bands dropped, as the host
 // does), and for each point what it truly is (eval::label_points).

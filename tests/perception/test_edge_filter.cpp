@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // perception::drop_edge_bands: exactly the near side's band at a depth edge goes, nothing on a
 // smooth surface, in any of the four directions.
 #include <gtest/gtest.h>

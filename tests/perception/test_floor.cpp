@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // perception::FloorExtractor: the randomized Hough transform on exact synthetic planes, its
 // choice among planes by the kinematic prior, and its accuracy and point classes on rendered
 // scenes (through the bit-accurate engine model) against the renderer's ground truth.

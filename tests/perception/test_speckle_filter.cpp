@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // perception::drop_speckles: exactly the regions smaller than min_region go (synthetic frames),
 // and on rendered views of a wood-grained box through the engine model most wrong peaks go with
 // few right ones (against the renderer's ground truth).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // perception::register_views against the truth: rendered scenes through the engine model, seen
 // before and after a step whose slip (a turn and a shift the estimate does not know) is drawn at
 // random; the registration must find it.

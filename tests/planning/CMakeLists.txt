@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The planner against the MovingAI benchmark (tests/data/movingai) and a brute-force Dijkstra;
 # potential margins, shortcuts, goals off the grid; head motion.
 add_executable(test_planning test_planner.cpp)

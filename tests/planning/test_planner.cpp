@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // planning::Planner against the MovingAI benchmark's optimal lengths and a brute-force Dijkstra
 // on maps it has never seen; the potential field's margin and the shortcuts' rule; goals off
 // the grid, unreachable and blocked goals; head motion.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The rectification map: the grid against OpenCV's full maps, and the map file.
 add_executable(test_rectification test_rectify_map.cpp)
 target_link_libraries(test_rectification PRIVATE stereowalk_rectification stereowalk_geometry stereowalk_io

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The whole chain on the simulator's real cameras: checkerboards rendered raw, calibrated
 // (calibration::calibrate), the calibration's map compressed into the engine's grid
 // (rectification::fit_stereo_map) and applied by the engine's rectifier (hls::rectify, the

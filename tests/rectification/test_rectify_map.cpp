@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The rectification map: source_of against cv::initUndistortRectifyMap, the grid's error on a
 // realistic stereo pair rectified by cv::stereoRectify, the identity, the map file.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A second implementation of hls_cpp/README.md, stages 1 to 6, written apart from the model and
 // in another shape: the whole cost volume from explicit loops over the window's offsets, then
 // every minimum (best, second, the right view's best) by sorting the candidates. It shares no

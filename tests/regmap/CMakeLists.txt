@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Register-map generator tests (regmap/gen_regmap.py) and the docs/registers.md freshness check.
 get_filename_component(_regmap_repo ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 

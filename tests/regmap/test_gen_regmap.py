@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Tests of regmap/gen_regmap.py: validation errors, and the five outputs checked by the tools that
 consume them (C compiler, C++ compiler, SDCC if present, Verilator, Yosys if present). The
 register block's behaviour is tested in Verilator by tests/rtl/test_mcu_regs.

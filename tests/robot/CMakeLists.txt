@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The simulated humanoid: true joint angles against true poses, sensors (calibration error,
 # noise, delivery), head speed, step limits, determinism.
 add_executable(test_robot test_robot.cpp)

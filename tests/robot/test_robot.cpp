@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated humanoid: its true joint angles against its true poses, the sensors
 // (calibration error, noise, delivery over FIFOs), the head's speed limit, step clamping,
 // settings checks and determinism from the seed.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Verilator testbenches of rtl/, bit for bit against the model's stage functions, and the lint.
 include(GoogleTest)
 

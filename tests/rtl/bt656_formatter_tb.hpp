@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Testbench of rtl/stereo_bt656_formatter.sv, shared by the executables that verilate it at
 // different sizes (tests/rtl/CMakeLists.txt passes the same -G values as STEREOWALK_TB_*).
 // An "engine" drives frame starts and results (bursts, gaps, results of the next frame while the

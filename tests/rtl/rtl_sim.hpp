@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared Verilator testbench helpers: a seeded context with randomized reset, a clock, and the
 // test seed (env STEREOWALK_TEST_SEED overrides the fixed default).
 #pragma once

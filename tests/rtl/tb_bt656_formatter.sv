@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Testbench top of tests/rtl/test_bt656_formatter*: rtl/stereo_bt656_formatter.sv with its
 // parameters passed through (the ports are the formatter's).
 module tb_bt656_formatter #(

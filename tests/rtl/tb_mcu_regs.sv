@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Testbench top of tests/rtl/test_mcu_regs: the 8051 bus interface and the generated register
 // block connected as in the engine, with the register bus between them and every field port
 // brought out. The field ports follow regmap/stereo_regs.toml (the test checks that each field

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test top: the camera input and the datapath without the bus and video output, so that the
 // core's results can be checked pixel by pixel against the model. The parameters are ports,
 // latched into the core's bank with each frame's first element.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rtl/stereo_census.sv (Width 40) against hls::census_code: random images (noise, and few grey
 // levels, so that ties between neighbour and centre are common) streamed with random bubbles;
 // every code whose 7x7 window lies inside the image is compared.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rtl/stereo_core.sv with rtl/stereo_input_sync.sv (tests/rtl/tb_stereo_core.sv) against
 // hls::compute_disparity, pixel by pixel: synthetic stereo pairs, flat and saturated frames,
 // random parameters per frame (the bank switch between back-to-back frames), random camera

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rtl/stereo_cost_unit.sv (Width 40, the build's Window) against the definition of stage 2: the
 // window sum of popcount(left code xor right code) over Window x Window, computed directly,
 // for every position whose window lies in the frame. The testbench plays the core: random

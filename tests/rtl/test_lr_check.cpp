@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rtl/stereo_lr_check.sv against stage 5 of the model: for an entry pushed at step t with best
 // unit b, the right view's best unit at t - b is the smallest u of the smallest cost that step
 // t - b + u gave its unit u (u = 0..63). Random costs (NONE, ties, small spans), random entries,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rtl/stereo_mcu_bus.sv and the generated stereo_regs.sv together (tests/rtl/tb_mcu_regs.sv),
 // driven through the 8051 bus by cosim::McuBusDriver and checked every cycle against a C++
 // model of the register file built from the register map's C++ view (stereo_regs.hpp).

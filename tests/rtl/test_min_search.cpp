@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rtl/stereo_min_search.sv against the model's stage 3 (the scan of compute_disparity_direct):
 // random costs with masked units (STEREO_COST_NONE), ties, broad valleys and a single unit,
 // streamed with random bubbles; best unit, its cost and neighbours, second candidate, and the

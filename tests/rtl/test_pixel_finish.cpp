@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rtl/stereo_pixel_finish.sv against hls::finish_pixel, every output bit: random inputs of the
 // shapes the minimum search delivers (range edges, short and truncated ranges, ties, no second
 // candidate, flat costs, every register value), streamed with random bubbles.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rtl/stereo_rectifier.sv against hls::rectify, pixel for pixel and both cameras: random images
 // through identity, smooth, shifted and garbage maps written byte by byte through the map port
 // in random order (and while frames run, into the back buffer), swapped at frame starts;

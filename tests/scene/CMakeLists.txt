@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Scene renderer: ground truth, determinism, photo-consistency, textures, occlusion, CLI files;
 # real cameras (lens model, true calibration, rectified truth).
 include(GoogleTest)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Real cameras in the renderer: the distorted images against the forward lens model, the true
 // calibration's rectification (how far it fetches), and the rectified virtual camera's ground
 // truth against projection on a plane.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The video output format: reference encoder and decoder (host/video).
 add_executable(test_video test_bt656.cpp)
 target_link_libraries(test_video PRIVATE stereowalk_video GTest::gtest_main

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The BT.656-style video format (docs/video-format.md): the reference encoder's bytes, encoder /
 // decoder round trips in every mode and size, and the decoder's robustness against truncation,
 // bit flips, inserted and deleted bytes and garbage (each frame rejected or ignored with a reason,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* The stereo board's microcontroller firmware: the serial parameter link to the main CPU
  * (stereowalk/link/link_protocol.h), the FPGA's registers and the camera sensors' registers.
  *

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* What a port of the firmware provides (port/host for co-simulation, tests and fuzzing,
  * port/mcs51 for a real 8051). The firmware touches hardware only through these. */
 #ifndef FW_HAL_H

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The firmware for the stereo board's 8052 (11.0592 MHz, 8 KiB ROM, 256 bytes of internal RAM,
 # 1 KiB of external RAM, the FPGA at 0x8000): ${STEREOWALK_FIRMWARE_SOURCES} and this port
 # compiled by SDCC into stereowalk_fw.ihx (Intel HEX), and size_report.txt, its size against

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* fw/fw_hal.h for an 8052 at 11.0592 MHz (SDCC, --model-small): one machine cycle is 12 clocks,
  * 1.085 us.
  *

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* The 8051 port's own interface: its start-up and its interrupt service routines. SDCC puts
  * an ISR's vector into the image only when the file with main() sees its prototype, so
  * main.c includes this header. */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* The stereo board's microcontroller: an 8052 at 11.0592 MHz (SDCC, --model-small). */
 #include <8052.h>
 

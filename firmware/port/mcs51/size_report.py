@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The 8051 image's size against its budget, from what SDCC's linker wrote.
 
     size_report.py --mem stereowalk_fw.mem [--rel a.rel ...] --code-budget 8192

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "stereowalk/io/atomic_file.hpp"
 
 #include <system_error>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "stereowalk/kinematics/odometry.hpp"
 
 #include "stereowalk/kinematics/planar_pose.hpp"

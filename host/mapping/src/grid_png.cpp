@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The figure-11 picture of a map, drawn by a small rasterizer (capsule lines, filled triangles)
 // on pixel centres: pixel (x, y) covers [x, x+1) x [y, y+1) with y growing downwards.
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ROS map_server files. The YAML is the flat "key: value" form map_saver writes; it is parsed by
 // hand (cv::FileStorage wants a %YAML header that map_saver's files do not have).
 #include "stereowalk/mapping/map_files.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "stereowalk/video/bt656.hpp"
 
 #include <algorithm>

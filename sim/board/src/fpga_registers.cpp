@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "stereowalk/board/fpga_registers.hpp"
 
 #include "stereowalk/regmap/stereo_regs.hpp"

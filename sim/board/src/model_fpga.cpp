@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The model engine on the board: FpgaRegisters for the register block, hls::compute_disparity
 // for the datapath, video::encode_frame for the output port and the host's decoder behind it.
 // Frames take the RTL's time (one pixel per clock, the camera's blanking); the output of a

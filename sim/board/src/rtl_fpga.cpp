@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Verilated RTL on the board (cosim::EngineCosim, stepped).
 #include <stdexcept>
 #include <utility>

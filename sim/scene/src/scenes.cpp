@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "stereowalk/scene/scenes.hpp"
 
 #include <array>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* The serial parameter link between the main CPU and the stereo board's microcontroller: the
  * one definition of the protocol, included by the firmware (C99, SDCC and gcc) and the host
  * client (C++). docs/serial-link.md explains it; this header is what both sides compile.

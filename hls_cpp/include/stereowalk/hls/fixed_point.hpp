@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The engine's fixed-point arithmetic, one function per hardware stage. Every width, rounding and
 // saturation here is the specification the RTL matches bit for bit; hls_cpp/README.md explains
 // each one and how it maps onto hardware. Integer arithmetic only.

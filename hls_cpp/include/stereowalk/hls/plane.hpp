@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A dense 2D array of pixels in row-major order: the one image type of the model and the host
 // core (cv::Mat appears only at file I/O).
 #pragma once

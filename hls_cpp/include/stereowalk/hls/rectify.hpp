@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The engine's rectifier (stage 0, in front of block matching; hls_cpp/README.md "Stage 0"):
 // per output pixel a source coordinate interpolated from a coarse grid of nodes, then a
 // bilinear sample of the raw image, inside a band of line buffers around the output row.

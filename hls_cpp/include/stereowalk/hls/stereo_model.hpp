@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bit-accurate model of the stereo engine: per pixel of the left image, block matching along
 // the row by aggregated census costs, sub-pixel minimum, uniqueness and left-right checks,
 // reliability and flags, exactly as the RTL computes them (hls_cpp/README.md is the specification).

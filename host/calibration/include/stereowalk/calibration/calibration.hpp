@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Calibration of the stereo head on the host: checkerboard corners in image pairs, each
 // camera's lens (cv::calibrateCamera), the pair (cv::stereoCalibrate) and the rectification
 // (cv::stereoRectify), ending in the rectified geometry::StereoCamera that camera.yaml holds.

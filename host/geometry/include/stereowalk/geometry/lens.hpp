@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // OpenCV's lens model (radial k1 k2 k3, tangential p1 p2) as plain functions on Eigen types:
 // a point's raw (distorted) pixel, the ray behind a raw pixel, and the raw pixel a rectified
 // pixel comes from (what cv::initUndistortRectifyMap tabulates).

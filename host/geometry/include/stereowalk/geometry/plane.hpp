@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A plane in the left camera's optical frame (x right, y down, z forward), as the floor is
 // seen: n.p + distance is the signed height of a point p above the plane, with the unit normal
 // n pointing to the camera's side, so `distance` is the camera's own height above the plane.

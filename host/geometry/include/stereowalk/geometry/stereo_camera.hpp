@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The rectified stereo camera as the host knows it: intrinsics shared by both cameras, the
 // baseline, and optionally the prior of the camera's height above the floor and its pitch, and
 // the calibration of the raw cameras it was rectified from. Read and written as OpenCV

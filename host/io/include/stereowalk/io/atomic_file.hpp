@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writing a set of output files all-or-nothing: each goes to a temporary name next to its target
 // and is renamed into place only when every file of the set was written.
 #pragma once

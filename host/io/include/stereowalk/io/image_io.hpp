@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reading camera images and writing 8-bit and false-colour PNGs.
 #pragma once
 

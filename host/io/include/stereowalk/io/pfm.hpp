@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Middlebury PFM: "Pf" header, width height, scale (negative = little endian), float32 rows
 // stored bottom to top. +inf marks an invalid pixel.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Point clouds as PLY (binary little-endian: float x, y, z and uchar red, green, blue per
 // vertex), which MeshLab, Open3D and CloudCompare open.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The floor as the joint angles put it (the kinematic prior of the plane extractor): the support
 // foot's sole plane expressed in the left camera's optical frame (x right, y down, z forward), as
 // a geometry::Plane3d (unit normal up, towards the camera; distance = the camera's height).

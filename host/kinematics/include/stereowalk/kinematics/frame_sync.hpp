@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Pairs images with the joint sample of the same frame (paper, section III.B: "synchronizes
 // vision and joint angle data for obtaining pairs with equal frame numbers").
 //

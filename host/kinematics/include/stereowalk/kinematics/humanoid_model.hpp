@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The humanoid's kinematic description and its forward and (leg) inverse kinematics: the single
 // source of the link geometry, used by the host (the Kinematics module: fTb, cTb, odometry) and
 // by the simulator (sim/robot), so both agree on what a set of joint angles means.

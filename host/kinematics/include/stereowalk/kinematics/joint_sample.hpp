@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One reading of the joint sensors, stamped with the number of the video frame it was taken in
 // (the paper's Kinematics module: "all input is time-stamped by a frame number").
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Step odometry (paper, section III.B: "odometry information computed by integrating the fTb
 // transformation for each step taken by the robot").
 //

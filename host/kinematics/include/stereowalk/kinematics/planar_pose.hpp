@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Poses on the floor: x, y and yaw about the vertical, as an Eigen::Isometry3d (z = 0, no roll or
 // pitch), the form in which feet stand and odometry integrates.
 #pragma once

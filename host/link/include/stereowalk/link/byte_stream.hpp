@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A byte stream to the stereo board: the simulated board (sim/board) or a serial device
 // (SerialPort). Timeouts are in the stream's own time: simulated time for the simulated board.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The main CPU's side of the serial parameter link (firmware/include/stereowalk/link/
 // link_protocol.h, docs/serial-link.md): requests with sequence numbers, responses matched to
 // them, timeouts and retries.

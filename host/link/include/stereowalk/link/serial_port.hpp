@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A serial device (termios) as a ByteStream: raw mode, 8N1, no flow control.
 #pragma once
 

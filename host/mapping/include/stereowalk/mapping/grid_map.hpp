@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A dense 2D grid of obstacle probabilities: what the planner plans on, what the map files hold
 // (ROS map_server PGM + YAML, MovingAI .map) and what the egocentric occupancy grid hands out as
 // a snapshot. Cell (x, y) is at index x + y * width; x grows along the map's x axis, y along its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Map files: ROS map_server's YAML + PGM (what map_saver writes and map_server reads), and a PNG
 // picture of a map in the style of the paper's figure 11 (floor white, obstacles dark, unknown
 // blue, the robot as an icon, the planned path as arrows).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The egocentric occupancy grid of the paper's section VI: a square grid of obstacle
 // probabilities centred on the robot, kept by Bayesian updates in log-odds, that moves with the
 // robot by whole cells (eqs. (1), (2)) while the robot's sub-cell position and its global

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Registration of one frame's obstacle points against the occupancy grid: the small correction of
 // the robot's pose that lays what the cameras see now onto what they mapped before.
 //

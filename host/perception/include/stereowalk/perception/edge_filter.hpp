@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Foreground fattening: block matching gives the pixels of the far side of a depth edge, up to
 // half a window away, the near side's disparity, so a thin band of floor behind a box's edge
 // floats at the box's depth. No single pixel shows it, but the band is bounded: this drops the

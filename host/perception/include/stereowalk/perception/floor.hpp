@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The floor plane by randomized Hough transform (paper, section V) and the classification of
 // every 3D point as floor, obstacle or hole by its height above that plane.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Speckles: block matching on a surface with repetitive texture (wood grain) finds, here and
 // there, a wrong peak that the reliability test lets through, and such pixels come in small
 // patches of a disparity far off their surroundings. A patch a few pixels wide of a too small

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The turn (and shift on the floor) between two views of a static scene, from their disparity:
 // frame A's points, carried into frame B's camera by the poses the kinematics give, must land
 // where B saw the same surfaces at the same disparity. The pose error that best explains B is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Where the head looks while the robot follows a path (paper, section III.B: "we adaptively
 // change the head motion of the robot according to the situation present in the occupancy grid
 // and the current best path"): at the cells on or near the path ahead that are unknown or have

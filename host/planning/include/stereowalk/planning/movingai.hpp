@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The MovingAI grid benchmark's files (movingai.com/benchmarks; N. Sturtevant, IEEE TCIAIG 2012):
 // `.map` (type octile; '.', 'G', 'S' passable, '@', 'O', 'T', 'W' blocked) and `.scen` (one
 // start/goal query a line with its optimal 8-connected length, no corner cutting).

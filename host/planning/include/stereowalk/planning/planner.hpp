@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Path planning on the occupancy grid (paper, section VII): A* over the cells, 8-connected
 // without corner cutting, on the potential field of equations (3) and (4) computed from the
 // obstacle probabilities, with f = g + alpha * h (equations (5) to (7)); then shortcuts along the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The rectification map into the FPGA through the serial link (LINK_CMD_MAP_WRITE and the
 // rectifier's registers, regmap/stereo_regs.toml): double-buffered, so frames keep running on
 // the old map while the new one is written and no frame ever reads a half-written one.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The rectification map for the engine: per camera, OpenCV's rectification (the raw pixel each
 // rectified pixel samples) fitted by the grid the FPGA interpolates (hls_cpp/README.md, stage
 // 0), with the error of that compression measured against OpenCV's full map at every pixel;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stereo engine's video output (docs/video-format.md is the specification): a BT.656-style
 // stream of 8-bit samples carrying one frame header (an ancillary-data packet in line 0) and one
 // 4-sample word per image pixel. encode_frame is the reference encoder, byte for byte what

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated stereo board: the firmware (firmware/src, built for the host) runs as the
 // microcontroller; its bus cycles drive the FPGA's microcontroller bus (the Verilated RTL's
 // pins, or the model engine's register block: see fpga.hpp); its UART runs

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stereo FPGA as the simulated board sees it: a clock, the microcontroller's bus cycles,
 // the camera stream and what comes out of the video port. Two of them:
 //   make_model_fpga  the register block as software (FpgaRegisters) and the bit-accurate model

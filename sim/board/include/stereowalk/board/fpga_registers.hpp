@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stereo engine's register block as software: what rtl/stereo_engine.sv and the generated
 // stereo_regs.sv do with bus reads and writes and at frame starts, from the register map's
 // tables (regmap/stereo_regs.toml). The model engine's registers on the simulated board, the

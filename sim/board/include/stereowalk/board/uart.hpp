@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A UART line, 8N1, at the bit level in clock cycles: a transmitter that drives the line and a
 // receiver that samples it in the middle of each bit, as the 8051's and the host's UARTs do.
 // Bit edges fall at round(k * clock_hz / baud) cycles after the start bit, so a byte takes

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The camera sensor model: one of the stereo head's two CMOS sensors behind its SCCB (I2C-like)
 // register interface, as the board firmware sees it. The registers are those of
 // regmap/camera_regs.toml (stereowalk::regmap::camera); capture() turns the renderer's image into

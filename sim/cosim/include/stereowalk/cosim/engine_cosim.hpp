@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Co-simulation of the stereo FPGA (rtl/stereo_engine.sv, Verilated): streams image pairs into
 // its camera port (optional random stalls and camera blanking), drives its microcontroller bus,
 // captures its BT.656-style video stream and decodes it with the host's decoder

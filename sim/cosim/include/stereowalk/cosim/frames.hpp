@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What goes into the stereo FPGA and what comes out, for the co-simulation of the RTL
 // (engine_cosim.hpp) and the simulated board's model engine (sim/board): input frames, camera
 // timing, and the per-frame report of the decoded video stream. No Verilator needed.

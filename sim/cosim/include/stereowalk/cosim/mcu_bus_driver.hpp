@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The 8051 side of rtl/stereo_mcu_bus.sv for co-simulation: a cycle-stepped agent that runs
 // queued MOVX reads and writes on a Verilated model's mcu_* pins, so that a testbench can keep
 // streaming pixels while bus cycles run.

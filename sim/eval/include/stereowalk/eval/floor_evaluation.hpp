@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The floor extraction against ground truth, as the paper's figure 7 measures it: the simulated
 // robot stands (and sways) in random scenes with its joint sensors miscalibrated; each frame is
 // rendered from its true camera pose, matched by the engine model, and the floor extracted with

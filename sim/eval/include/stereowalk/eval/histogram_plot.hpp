@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Histograms drawn as a PNG, in the manner of the paper's figure 7 (distribution of the distance
 // of floor pixels from the plane): one panel per data set, each with one or more series as
 // outlined bars, a legend and labelled axes.

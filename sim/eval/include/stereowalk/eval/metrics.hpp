@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Middlebury-style accuracy of a disparity map against ground truth.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // OpenCV's block matchers on the same images, for accuracy and speed comparisons.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Sparsification: how a method's error falls as it keeps only the pixels it trusts most. The
 // pixels are ranked by the method's own confidence; the curve is the bad-1 rate among the top q
 // of them for q = 1/steps .. 1, and the oracle's curve ranks the same pixels by their true error

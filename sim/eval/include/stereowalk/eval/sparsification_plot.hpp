@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Sparsification curves drawn as a PNG (OpenCV drawing, as the histogram plot): one panel per
 // scene in a grid, each with the engine's curve (solid), the oracle's (dashed) and optionally
 // one marked point (StereoBM's bad-1 at its density), labelled axes and a legend above the grid.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A folder of stereo scenes with ground truth, as `stereowalk evaluate --dataset` reads it:
 //
 //   DIR/dataset.yaml          scale: 3                  (8/16-bit truth: disparity = value / scale)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The closed navigation loop (paper, section VIII), frame by frame: the simulated robot at its
 // true pose, both cameras rendered, disparity on the engine model, the BT.656 stream to the host;
 // on the host (the same code a real robot runs) video decode, frame sync with the joint

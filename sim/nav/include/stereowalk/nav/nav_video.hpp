@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The video of a navigation run: per frame the left camera image, the disparity the host
 // received (colour-coded, no match black) and the host's grid with the planned path and the
 // robot, side by side with a caption. Motion-JPEG in AVI (OpenCV's own writer: no codec library

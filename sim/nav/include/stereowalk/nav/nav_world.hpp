@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Worlds for the closed navigation loop: the scene, where the robot starts and where it goes.
 // Files are OpenCV FileStorage YAML (configs/worlds/*.yaml: see robodex.yaml for every key);
 // "random" worlds are generated from a seed.

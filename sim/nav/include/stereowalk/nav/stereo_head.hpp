@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robot's stereo head as the closed navigation loop sees it: the simulated stereo board
 // (sim/board) with the firmware as its microcontroller, the two camera sensors, and the FPGA:
 // the model engine (bit-accurate C++) or the Verilated RTL (checked against the model every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated humanoid: its true state (where it stands in the world, its joint angles, the
 // frame counter at 30 frames per second), walking in discrete steps, the head, and its sensors
 // as the host receives them (joint samples and the frame numbers of the images, late, jittered

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated stereo head: a rectified pinhole pair and the projections between pixels,
 // camera frames and the world; optionally (RealCameras) two real cameras instead, with lens
 // distortion, their own intrinsics and a right camera slightly turned and offset.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A calibration target in the simulated world and the views of it `stereowalk render
 // --checkerboard` renders for `stereowalk calibrate`.
 #pragma once

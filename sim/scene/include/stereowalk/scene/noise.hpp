@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Counter-based randomness for the simulated world (the renderer's textures and noise, the
 // camera sensor model's read noise): every random value is a pure function of a seed and
 // integer coordinates, so images are reproducible and independent of evaluation order and

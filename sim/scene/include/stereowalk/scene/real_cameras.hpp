@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulator's truth about real cameras (CameraRig::real): their exact calibration with its
 // ideal rectification, and the ground truth of a rectified virtual camera, i.e. what a stereo
 // system rectifying with a given calibration should measure.

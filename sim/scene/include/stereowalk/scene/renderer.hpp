@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Renders a stereo pair of a World with exact ground truth (depth, disparity, occlusion).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Named test scenes and random scenes. All of them are meant to be seen from make_head_rig()
 // with its defaults (0.45 m high, 30 degrees down), where floor disparities stay in 0..63 px.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Procedural surface textures. Each is a pure function of a point in the surface's own 2D
 // coordinates (metres), so both cameras see exactly the same surface; all randomness comes from
 // the texture's seed. Values are albedo on the 0..255 gray scale, before lighting and sensor.

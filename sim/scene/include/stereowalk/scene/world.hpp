@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated world: a textured floor (z = 0), boxes standing anywhere (yaw only, so their
 // sides stay vertical), walls (thin boxes) and flat decals lying on the floor, and the ray
 // caster that finds the first surface along a ray.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The firmware compiled for the host (firmware/src, unchanged): its hardware abstraction
 // (fw/fw_hal.h) forwarded to a HostHal, for co-simulation (sim/board), unit tests and fuzzing.
 //
