@@ -1,4 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
+add_subdirectory(error)
 add_subdirectory(io)
 add_subdirectory(video)
 add_subdirectory(link)

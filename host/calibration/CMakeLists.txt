@@ -3,6 +3,6 @@
 # Plane at the interface) and the ideal rectification of a calibrated pair.
 add_library(stereowalk_calibration STATIC src/calibration.cpp)
 target_include_directories(stereowalk_calibration PUBLIC include)
-target_link_libraries(stereowalk_calibration PUBLIC stereowalk_geometry stereowalk_hls Eigen3::Eigen
+target_link_libraries(stereowalk_calibration PUBLIC stereowalk_error stereowalk_geometry stereowalk_hls Eigen3::Eigen
                       PRIVATE opencv_calib3d opencv_imgproc opencv_core
                       stereowalk_warnings)

@@ -3,7 +3,7 @@
 # Parameter files (JSON of register values), shared by the binary and the tests.
 add_library(stereowalk_engine_config STATIC engine_config.cpp)
 target_include_directories(stereowalk_engine_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stereowalk_engine_config PUBLIC stereowalk_hls CLI11::CLI11
+target_link_libraries(stereowalk_engine_config PUBLIC stereowalk_error stereowalk_hls CLI11::CLI11
   PRIVATE stereowalk_regmap nlohmann_json::nlohmann_json stereowalk_warnings)
 
 add_executable(stereowalk main.cpp cmd_render.cpp cmd_match.cpp cmd_evaluate.cpp cmd_link.cpp

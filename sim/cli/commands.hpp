@@ -7,13 +7,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include "stereowalk/error.hpp"
+
 namespace stereowalk::cli {
 
 // Bad input from the user (a file, an option value): one message, exit status 2, and no
 // output files written.
-class InputError : public std::runtime_error {
+class InputError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& message) : Error(ErrorKind::kInput, message) {}
 };
 
 void add_render_command(CLI::App& app);

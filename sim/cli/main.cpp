@@ -3,7 +3,7 @@
 #include <exception>
 
 #include "commands.hpp"
-#include "stereowalk/io/io_error.hpp"
+#include "stereowalk/error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"stereowalk: stereo head (FPGA engine, firmware) and humanoid navigation stack"};
@@ -29,10 +29,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
-  } catch (const stereowalk::cli::InputError& e) {
-    std::fprintf(stderr, "stereowalk: error: %s\n", e.what());
-    return 2;
-  } catch (const stereowalk::io::IoError& e) {
+  } catch (const stereowalk::Error& e) {
+    // Input, files and calibration: the user's to mend (2). The link: the head did not do what
+    // was asked (1, as a refused request in `link`).
+    if (e.kind() == stereowalk::ErrorKind::kLink) {
+      std::fprintf(stderr, "stereowalk: error: link: %s\n", e.what());
+      return 1;
+    }
     std::fprintf(stderr, "stereowalk: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

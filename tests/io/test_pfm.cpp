@@ -16,6 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace io = stereowalk::io;
+using stereowalk::ErrorKind;
 
 fs::path temp(const std::string& name) {
   return fs::temp_directory_path() / ("stereowalk_pfm_" + name);
@@ -42,6 +43,7 @@ TEST(Pfm, AHeaderClaimingMoreThanTheFileHoldsIsRefused) {
     io::read_pfm(temp("huge.pfm"));
     ADD_FAILURE() << "accepted";
   } catch (const io::IoError& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kIo);
     EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("huge.pfm"), std::string::npos) << e.what();
   }

@@ -23,6 +23,9 @@ namespace rm = stereowalk::regmap;
 namespace cam = stereowalk::regmap::camera;
 using stereowalk::fwtest::Bytes;
 using stereowalk::fwtest::TestBoard;
+using stereowalk::Error;
+using stereowalk::ErrorKind;
+using stereowalk::error_kind_name;
 
 // The host's end of a line to the firmware, 1 ms per exchange; time passes by the reads'
 // timeouts when nothing comes. Faults are decided per frame, in order of sending.
@@ -123,6 +126,7 @@ TEST(LinkClient, TypedCommandsOverACleanLine) {
     ADD_FAILURE() << "a write to STATUS was accepted";
   } catch (const link::LinkNack& e) {
     EXPECT_EQ(e.status(), LINK_NACK_READ_ONLY);
+    EXPECT_EQ(e.kind(), ErrorKind::kLink);  // caught as stereowalk::Error by the kind
   }
   EXPECT_THROW(client.write_register(rm::kDispMax.address, 64), link::LinkNack);
 }
@@ -205,7 +209,14 @@ TEST(LinkClient, StrayFramesAreSkippedAndADeadLineTimesOut) {
   link::ClientOptions o;
   o.retries = 2;
   link::LinkClient dead(line, o);
-  EXPECT_THROW(dead.status(), link::LinkTimeout);
+  try {
+    (void)dead.status();
+    ADD_FAILURE() << "a dead line answered";
+  } catch (const Error& e) {
+    EXPECT_NE(dynamic_cast<const link::LinkTimeout*>(&e), nullptr) << e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::kLink);
+    EXPECT_STREQ(error_kind_name(e.kind()), "link");
+  }
   EXPECT_EQ(dead.counters().timeouts, 3);
 }
 

@@ -53,7 +53,7 @@ std::string status_name(std::uint8_t status) {
 }
 
 LinkNack::LinkNack(std::uint8_t cmd, std::uint8_t status)
-    : std::runtime_error(command_name(cmd) + " refused: " + status_name(status)),
+    : Error(ErrorKind::kLink, command_name(cmd) + " refused: " + status_name(status)),
       status_(status) {}
 
 std::vector<std::uint8_t> encode_request(std::uint8_t seq, std::uint8_t cmd,

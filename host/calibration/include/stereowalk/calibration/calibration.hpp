@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "stereowalk/error.hpp"
 #include "stereowalk/geometry/stereo_camera.hpp"
 #include "stereowalk/hls/plane.hpp"
 
@@ -21,9 +22,10 @@ namespace stereowalk::calibration {
 
 // Input that cannot be calibrated (no pairs, too few boards found, a bad pattern): the message
 // names the input.
-class CalibrationError : public std::runtime_error {
+class CalibrationError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit CalibrationError(const std::string& message)
+      : Error(ErrorKind::kCalibration, message) {}
 };
 
 // A checkerboard by its inner corners (OpenCV's pattern size) and its square side.

@@ -2,16 +2,17 @@
 #pragma once
 
 #include <filesystem>
-#include <stdexcept>
 #include <string>
+
+#include "stereowalk/error.hpp"
 
 namespace stereowalk::io {
 
 // A file could not be read or written; the message names the file and the problem.
-class IoError : public std::runtime_error {
+class IoError : public Error {
  public:
   IoError(const std::filesystem::path& path, const std::string& problem)
-      : std::runtime_error(path.string() + ": " + problem) {}
+      : Error(ErrorKind::kIo, path.string() + ": " + problem) {}
 };
 
 }  // namespace stereowalk::io

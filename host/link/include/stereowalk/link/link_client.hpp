@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "stereowalk/error.hpp"
 #include "stereowalk/link/byte_stream.hpp"
 
 namespace stereowalk::link {
@@ -45,7 +46,7 @@ struct Response {
 std::string status_name(std::uint8_t status);
 
 // A NACK where the caller wanted an ACK.
-class LinkNack : public std::runtime_error {
+class LinkNack : public Error {
  public:
   LinkNack(std::uint8_t cmd, std::uint8_t status);
   std::uint8_t status() const { return status_; }
@@ -55,9 +56,9 @@ class LinkNack : public std::runtime_error {
 };
 
 // No valid response after every retry.
-class LinkTimeout : public std::runtime_error {
+class LinkTimeout : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit LinkTimeout(const std::string& message) : Error(ErrorKind::kLink, message) {}
 };
 
 struct VersionInfo {
