@@ -2,7 +2,8 @@
 # Lints the RTL: `verilator --lint-only -Wall` on every rtl/*.sv and on the generated register
 # block stereo_regs.sv (each file's module as the top, its submodules found in rtl/ and the
 # generated dir), then Yosys generic synthesis of stereo_pixel_finish, stereo_regs,
-# stereo_mcu_bus, the engine and the rectifier (also on its own) at reduced sizes. Exits
+# stereo_mcu_bus, the engine (inside its AXI4-Stream wrapper stereo_engine_axis) and the
+# rectifier (also on its own) at reduced sizes. Exits
 # non-zero on any warning or error of either tool.
 # Usage: scripts/lint.sh [GENERATED_DIR]
 #   GENERATED_DIR holds stereo_fixed_point.vh, stereo_regs.vh and
@@ -26,14 +27,15 @@ for src in "${sources[@]}"; do
   fi
 done
 
-# The whole engine is synthesized at a reduced size (the full one is scripts/synth.sh's job).
-synth_tops=(stereo_pixel_finish stereo_regs stereo_mcu_bus stereo_engine stereo_rectifier)
+# The whole engine is synthesized at a reduced size (the full one is scripts/synth.sh's job),
+# once, inside stereo_engine_axis (which passes its parameters on to stereo_engine).
+synth_tops=(stereo_pixel_finish stereo_regs stereo_mcu_bus stereo_engine_axis stereo_rectifier)
 script="read_verilog -sv -I$gen ${sources[*]}; design -save read"
 for top in "${synth_tops[@]}"; do
   script+="; design -load read"
-  if [ "$top" = stereo_engine ]; then
-    script+="; chparam -set Width 24 -set Height 24 -set FifoDepth 16"
-    script+=" -set BandRows 8 stereo_engine"  # the rectifier needs a grid row (16 lines)
+  if [ "$top" = stereo_engine_axis ]; then
+    script+="; chparam -set Width 24 -set Height 24 -set FifoDepth 16 -set AxisFifoDepth 16"
+    script+=" -set BandRows 8 stereo_engine_axis"  # the rectifier needs a grid row (16 lines)
   fi
   if [ "$top" = stereo_rectifier ]; then
     script+="; chparam -set Width 40 -set Height 24 -set BandRows 8 stereo_rectifier"
