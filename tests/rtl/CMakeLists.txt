@@ -138,3 +138,16 @@ endfunction()
 stereowalk_rtl_rectifier_test(test_rectifier 64 40 16)
 stereowalk_rtl_rectifier_test(test_rectifier_band8 64 40 8)
 stereowalk_rtl_rectifier_test(test_rectifier_cif 352 288 16)
+
+# ---- The engine behind its AXI4-Stream video ports (test_engine_axis) --------------------------
+# stereo_engine_axis (the whole engine inside) at 72x26 with a rectifier band of 16 (the engine
+# needs Height >= BandRows) and the default AXI FIFO (1024), against compute_disparity through
+# the AXI ports; --assert runs the module's assertions (the master holds a stalled beat).
+set(STEREOWALK_RTL_SOURCES_stereo_engine_axis ${STEREOWALK_ENGINE_SOURCES}
+  ${STEREOWALK_RTL_DIR}/stereo_engine_axis.sv)
+set(STEREOWALK_RTL_ARGS_stereo_engine_axis --assert -GWidth=72 -GHeight=26
+    -GWindow=${STEREOWALK_WINDOW} -GFifoDepth=1024 -GBandRows=16 -GAxisFifoDepth=1024)
+stereowalk_rtl_test(test_engine_axis stereo_engine_axis stereowalk_regmap stereowalk_cosim_bus)
+add_dependencies(test_engine_axis_model stereowalk_regs_rtl)
+target_compile_definitions(test_engine_axis PRIVATE STEREOWALK_TB_WIDTH=72 STEREOWALK_TB_HEIGHT=26
+  STEREOWALK_TB_WINDOW=${STEREOWALK_WINDOW} STEREOWALK_TB_AXIS_FIFO_DEPTH=1024)
