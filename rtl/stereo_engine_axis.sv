@@ -27,12 +27,13 @@
 //
 // Back-pressure: the engine cannot be stalled, so its pixels go into a FIFO of AxisFifoDepth
 // entries (plus the output register). Overflow rule: a pixel that finds the FIFO full is
-// dropped together with every later pixel of its frame; the master's frame ends there (its
-// last line short, without tlast) and the next frame begins whole, with tuser[0], once the
-// FIFO has room. overflow_o pulses for one clock per frame so cut, overflow_count_o counts
-// them (16 bits, saturating; cleared only by reset). Frames the engine abandons (SYNC_LOST,
-// CTRL.SOFT_RESET) also end early on the master: a sink resynchronizes on tuser[0], as AMD's
-// VDMA does after an early start of frame.
+// dropped together with every later pixel of its frame, even once the FIFO has room again;
+// the master's frame ends there (mid-line: without tlast). The next frame is taken from its
+// first pixel on, with tuser[0] (if the FIFO is still full then, it is cut too). overflow_o
+// pulses for one clock per frame so cut, overflow_count_o counts them (16 bits, saturating;
+// cleared only by reset). Frames the engine abandons (SYNC_LOST, CTRL.SOFT_RESET) also end
+// early on the master: a sink resynchronizes on tuser[0], as AMD's VDMA does after an early
+// start of frame.
 //
 // Clock and reset: one clock for everything (clk_i; the MCU bus is asynchronous to it, as in
 // stereo_engine); rst_ni is active low, asserted asynchronously and released through

@@ -14,6 +14,7 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -80,7 +81,7 @@ hls::EngineParams random_params(std::mt19937_64& rng) {
   return p;
 }
 
-// What the master must send for pixel i of a frame: the bit layout of stereo_engine_axis.sv.
+// What the master must send for pixel (x, y): the bit layout of stereo_engine_axis.sv.
 std::uint32_t disparity_word(const hls::DisparityFrame& f, int x, int y) {
   return std::uint32_t{f.disparity16.at(x, y)} | (std::uint32_t{f.reliability.at(x, y)} << 16) |
          (std::uint32_t{f.flags.at(x, y)} << 24);
@@ -95,7 +96,8 @@ std::vector<std::uint32_t> expected_disparity(const Pair& f, const hls::EnginePa
 std::vector<std::uint32_t> expected_luma(const Pair& f) {
   std::vector<std::uint32_t> out;
   for (int y = 0; y < kHeight; ++y)
-    for (int x = 0; x < kWidth; ++x) out.push_back(std::clamp<std::uint32_t>(f.left.at(x, y), 1, 254));
+    for (int x = 0; x < kWidth; ++x)
+      out.push_back(std::clamp<std::uint32_t>(f.left.at(x, y), 1, 254));
   return out;
 }
 
