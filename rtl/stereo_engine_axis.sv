@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stereo engine with AXI4-Stream video ports, for a Vivado block design or a LiteX SoC:
 // stereo_engine unchanged inside, an AXI4-Stream slave for the camera pair in front of its
 // camera port, and an AXI4-Stream master with one transfer per output pixel, decoded from the

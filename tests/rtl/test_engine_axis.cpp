@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rtl/stereo_engine_axis.sv (the whole engine behind AXI4-Stream video ports) against
 // hls::compute_disparity at a reduced size: camera frames through the slave with random tvalid
 // gaps and garbage on idle beats, random tready back-pressure (single clocks and runs) on the
