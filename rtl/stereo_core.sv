@@ -8,13 +8,14 @@
 //              the right codes of the last 64 columns (both rows) feed the cost units
 //   stage 6    window costs C(x - q, y - q, DISP_OFFSET + u) of the 64 units
 //   stage 7    costs outside the pixel's range (d < lo, d > last_d, or no window) set to NONE
-//   stage 9    best, neighbours, second (stereo_min_search); a step of the left-right check
-//   stage 10   the entry that waited 64 steps, with the right view's best at its match
-//   stage 12   stereo_pixel_finish; stage 13 the result register
+//   stage 13   best, neighbours, second (stereo_min_search, 6 edges: two tree levels a clock);
+//              a step of the left-right check
+//   stage 14   the entry that waited 64 steps, with the right view's best at its match
+//   stage 16   stereo_pixel_finish; stage 17 the result register
 // A result leaves for every pixel of a mode-1 frame (its left luma) and for every computed
 // pixel of a mode-0 frame (centres q .. size-q-1, q = 3 + Window/2, i.e. input rows and
-// columns 2q .. end), in raster order, 64 steps after its element reached stage 9; mode-2
-// frames produce none. Steps are the elements at stage 9 and, after a frame's last pixel, drain
+// columns 2q .. end), in raster order, 64 steps after its element reached stage 13; mode-2
+// frames produce none. Steps are the elements at stage 13 and, after a frame's last pixel, drain
 // steps on idle clocks (64 in all), so a frame's results end at most 64 clocks after its last
 // element arrives and the camera is never held. The frame's parameters are written into the
 // bank of its tag with its first element (params_write_i) and read by its elements later, so a
@@ -113,7 +114,8 @@ module stereo_core (
 
   // ---- Element record through stages 1 .. 9 ---------------------------------------------------
   // x, y (to stage 4), frame tag, "computed" (a window centre), "the frame's last pixel", luma.
-  localparam integer Stages = 9;
+  localparam integer MinSearchLatency = 6;  // stereo_min_search's Latency
+  localparam integer Stages = 7 + MinSearchLatency;  // the last: the left-right check's step
   logic [Stages:1]  st_valid_q;
   logic [XBits-1:0] st_x_q        [1:Stages];
   logic [YBits-1:0] st_y_q        [1:4];
@@ -307,7 +309,7 @@ module stereo_core (
     last_d7_q <= last_d6;
   end
 
-  // ---- Stages 7 .. 9: minimum search ------------------------------------------------------------
+  // ---- Stages 7 .. 13: minimum search -----------------------------------------------------------
   logic                      ms_valid;
   logic [CostBits-1:0]       ms_best;
   logic [UB-1:0]             ms_best_u;
@@ -337,21 +339,22 @@ module stereo_core (
     .user_o  (ms_last_d)
   );
 
-  // ---- Stage 9: left-right check steps ----------------------------------------------------------
+  // ---- Stage 13: left-right check steps ---------------------------------------------------------
   logic [6:0] drain_q;
-  logic       step9;
-  logic [1:0] mode9;
-  logic       entry9;
+  logic       step_lr;
+  logic [1:0] mode_lr;
+  logic       entry_lr;
 
-  assign step9  = st_valid_q[9] || drain_q != '0;
-  assign mode9  = bank_mode_q[st_tag_q[9]];
-  assign entry9 = st_valid_q[9] && (mode9 == 2'd1 || (mode9 == 2'd0 && st_computed_q[9]));
+  assign step_lr  = st_valid_q[Stages] || drain_q != '0;
+  assign mode_lr  = bank_mode_q[st_tag_q[Stages]];
+  assign entry_lr = st_valid_q[Stages]
+                    && (mode_lr == 2'd1 || (mode_lr == 2'd0 && st_computed_q[Stages]));
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) drain_q <= '0;
     else if (flush_i) drain_q <= '0;
-    else if (st_valid_q[9] && st_last_q[9]) drain_q <= 7'(Units);
-    else if (step9 && drain_q != '0) drain_q <= drain_q - 7'd1;
+    else if (st_valid_q[Stages] && st_last_q[Stages]) drain_q <= 7'(Units);
+    else if (step_lr && drain_q != '0) drain_q <= drain_q - 7'd1;
   end
 
   // The entry: tag, luma mode, luma, the search and last_d.
@@ -362,7 +365,7 @@ module stereo_core (
   logic [UB-1:0]             lr_best_u;
   logic [Units*CostBits-1:0] lr_costs;
 
-  assign lr_costs = st_valid_q[9] ? ms_costs : {Units{None}};
+  assign lr_costs = st_valid_q[Stages] ? ms_costs : {Units{None}};
 
   stereo_lr_check #(
     .NumUnits(Units),
@@ -371,18 +374,18 @@ module stereo_core (
     .clk_i        (clk_i),
     .rst_ni       (rst_ni),
     .flush_i      (flush_i),
-    .step_i       (step9),
+    .step_i       (step_lr),
     .costs_i      (lr_costs),
-    .in_valid_i   (entry9),
+    .in_valid_i   (entry_lr),
     .in_best_u_i  (ms_best_u),
-    .in_data_i    ({st_tag_q[9], mode9 == 2'd1, st_left_q[9], ms_best, ms_minus, ms_plus,
-                    ms_second, ms_last_d, ms_best_u}),
+    .in_data_i    ({st_tag_q[Stages], mode_lr == 2'd1, st_left_q[Stages], ms_best, ms_minus,
+                    ms_plus, ms_second, ms_last_d, ms_best_u}),
     .out_valid_o  (lr_valid),
     .out_right_u_o(lr_right_u),
     .out_data_o   ({lr_entry, lr_best_u})
   );
 
-  // ---- Stage 10: per-pixel stage ----------------------------------------------------------------
+  // ---- Stage 14: per-pixel stage ----------------------------------------------------------------
   logic                pf_tag;
   logic                pf_luma;
   logic [7:0]          pf_left;

@@ -4,11 +4,14 @@
 // of the smallest cost), its neighbours' costs and the second candidate: the smallest cost of a
 // unit at least 2 from the best (STEREO_COST_NONE when there is none).
 //
-//   edge 1   minimum tree over (cost, index), the lower index kept on ties
-//   edge 2   the units within 1 of the best masked out, minimum tree over the costs; the
-//            neighbours (STEREO_COST_NONE past either end)
-// Outputs 2 rising edges after the input; costs_o is the input delayed alongside (for the
-// left-right check). user_i rides along.
+// Two minimum trees of 6 levels (64 units), two levels per clock, so that no path between
+// registers compares more than two costs in a row:
+//   edges 1-3  the tree over (cost, index), the lower index kept on ties: 64 -> 16 -> 4 -> 1
+//   edge 4     the units within 1 of the best masked out, the tree over the costs 64 -> 16;
+//              the neighbours (STEREO_COST_NONE past either end) by an indexed select
+//   edges 5-6  16 -> 4 -> 1
+// Outputs Latency = 6 rising edges after the input; costs_o is the input delayed alongside (for
+// the left-right check). user_i rides along.
 module stereo_min_search (
   clk_i,
   rst_ni,
@@ -28,9 +31,13 @@ module stereo_min_search (
 `include "stereo_fixed_point.vh"
   parameter integer NumUnits = 64;
   parameter integer UserBits = 1;
+  localparam integer Latency = 6;
   localparam integer CostBits = STEREO_COST_BITS;
   localparam integer UB = $clog2(NumUnits);
   localparam logic [CostBits-1:0] None = CostBits'(STEREO_COST_NONE);
+  // The edges' widths: the tree holds N1, N2 candidates after edges 1 and 2 (4 and 5).
+  localparam integer N1 = NumUnits / 4;
+  localparam integer N2 = NumUnits / 16;
 
   input  logic                         clk_i;
   input  logic                         rst_ni;
@@ -47,114 +54,165 @@ module stereo_min_search (
   output logic [NumUnits*CostBits-1:0] costs_o;
   output logic [UserBits-1:0]          user_o;
 
-  // ---- Edge 1: best -------------------------------------------------------------------------
-  logic [CostBits-1:0] best_d;
-  logic [UB-1:0]       best_u_d;
+  if (NumUnits != 64) begin : g_units_check
+    $error("stereo_min_search: the trees are split for NumUnits = 64");
+  end
 
-  // The trees work in place on flat vectors: level n merges pairs (2i, 2i+1) into i, the right
-  // one only when strictly lower.
-  logic [NumUnits*CostBits-1:0] bt_c;
-  logic [NumUnits*UB-1:0]       bt_u;
+  // ---- The valid bit, the costs and the user bits, delayed alongside ---------------------------
+  logic                         valid_q [1:Latency];
+  logic [NumUnits*CostBits-1:0] costs_q [1:Latency];
+  logic [UserBits-1:0]          user_q  [1:Latency];
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      for (int s = 1; s <= Latency; s++) valid_q[s] <= 1'b0;
+    end else begin
+      valid_q[1] <= valid_i && !flush_i;
+      for (int s = 2; s <= Latency; s++) valid_q[s] <= valid_q[s-1] && !flush_i;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    costs_q[1] <= costs_i;
+    user_q[1]  <= user_i;
+    for (int s = 2; s <= Latency; s++) begin
+      costs_q[s] <= costs_q[s-1];
+      user_q[s]  <= user_q[s-1];
+    end
+  end
+
+  // ---- Edges 1-3: the best ----------------------------------------------------------------------
+  // Each edge runs two levels of the tree in place on a flat vector of the candidates it takes:
+  // level k merges pairs (2i, 2i+1) into i, the right one only when strictly lower.
+  logic [NumUnits*CostBits-1:0] b1_c;
+  logic [NumUnits*UB-1:0]       b1_u;
+  logic [N1*CostBits-1:0]       b2_c, b1_c_q;
+  logic [N1*UB-1:0]             b2_u, b1_u_q;
+  logic [N2*CostBits-1:0]       b3_c, b2_c_q;
+  logic [N2*UB-1:0]             b3_u, b2_u_q;
+  logic [CostBits-1:0]          best3_q;
+  logic [UB-1:0]                best_u3_q;
 
   always_comb begin
-    bt_c = costs_i;
-    for (int i = 0; i < NumUnits; i++) bt_u[i*UB+:UB] = UB'(i);
-    for (int n = NumUnits / 2; n >= 1; n = n / 2) begin
-      for (int i = 0; i < n; i++) begin
-        if (bt_c[(2*i+1)*CostBits+:CostBits] < bt_c[2*i*CostBits+:CostBits]) begin
-          bt_c[i*CostBits+:CostBits] = bt_c[(2*i+1)*CostBits+:CostBits];
-          bt_u[i*UB+:UB]             = bt_u[(2*i+1)*UB+:UB];
+    b1_c = costs_i;
+    for (int i = 0; i < NumUnits; i++) b1_u[i*UB+:UB] = UB'(i);
+    for (int m = NumUnits / 2; m >= N1; m = m / 2) begin
+      for (int i = 0; i < m; i++) begin
+        if (b1_c[(2*i+1)*CostBits+:CostBits] < b1_c[2*i*CostBits+:CostBits]) begin
+          b1_c[i*CostBits+:CostBits] = b1_c[(2*i+1)*CostBits+:CostBits];
+          b1_u[i*UB+:UB]             = b1_u[(2*i+1)*UB+:UB];
         end else begin
-          bt_c[i*CostBits+:CostBits] = bt_c[2*i*CostBits+:CostBits];
-          bt_u[i*UB+:UB]             = bt_u[2*i*UB+:UB];
+          b1_c[i*CostBits+:CostBits] = b1_c[2*i*CostBits+:CostBits];
+          b1_u[i*UB+:UB]             = b1_u[2*i*UB+:UB];
         end
       end
     end
-    best_d   = bt_c[CostBits-1:0];
-    best_u_d = bt_u[UB-1:0];
-  end
-
-  logic                         valid1_q;
-  logic [NumUnits*CostBits-1:0] costs1_q;
-  logic [UserBits-1:0]          user1_q;
-  logic [CostBits-1:0]          best1_q;
-  logic [UB-1:0]                best_u1_q;
-
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) valid1_q <= 1'b0;
-    else valid1_q <= valid_i && !flush_i;
-  end
-
-  always_ff @(posedge clk_i) begin
-    costs1_q  <= costs_i;
-    user1_q   <= user_i;
-    best1_q   <= best_d;
-    best_u1_q <= best_u_d;
-  end
-
-  // ---- Edge 2: second candidate and neighbours ------------------------------------------------
-  logic [CostBits-1:0] second_d;
-  logic [CostBits-1:0] minus_d;
-  logic [CostBits-1:0] plus_d;
-
-  logic [NumUnits*CostBits-1:0] st_c;
-  logic [UB:0]                  bu1;  // the best unit, one bit wider: best + 1 does not wrap
-  assign bu1 = {1'b0, best_u1_q};
-
-  always_comb begin
-    st_c = costs1_q;
-    for (int i = 0; i < NumUnits; i++) begin
-      // |i - best| <= 1: not a second candidate.
-      if ((UB + 1)'(i) == bu1 || (UB + 1)'(i + 1) == bu1 || (UB + 1)'(i) == bu1 + 1'b1)
-        st_c[i*CostBits+:CostBits] = None;
-    end
-    for (int n = NumUnits / 2; n >= 1; n = n / 2) begin
-      for (int i = 0; i < n; i++) begin
-        if (st_c[(2*i+1)*CostBits+:CostBits] < st_c[2*i*CostBits+:CostBits])
-          st_c[i*CostBits+:CostBits] = st_c[(2*i+1)*CostBits+:CostBits];
-        else
-          st_c[i*CostBits+:CostBits] = st_c[2*i*CostBits+:CostBits];
+    b2_c = b1_c_q;
+    b2_u = b1_u_q;
+    for (int m = N1 / 2; m >= N2; m = m / 2) begin
+      for (int i = 0; i < m; i++) begin
+        if (b2_c[(2*i+1)*CostBits+:CostBits] < b2_c[2*i*CostBits+:CostBits]) begin
+          b2_c[i*CostBits+:CostBits] = b2_c[(2*i+1)*CostBits+:CostBits];
+          b2_u[i*UB+:UB]             = b2_u[(2*i+1)*UB+:UB];
+        end else begin
+          b2_c[i*CostBits+:CostBits] = b2_c[2*i*CostBits+:CostBits];
+          b2_u[i*UB+:UB]             = b2_u[2*i*UB+:UB];
+        end
       end
     end
-    second_d = st_c[CostBits-1:0];
-    minus_d = None;
-    plus_d  = None;
-    for (int i = 0; i < NumUnits; i++) begin
-      if ((UB + 1)'(i + 1) == bu1) minus_d = costs1_q[i*CostBits+:CostBits];
-      if ((UB + 1)'(i) == bu1 + 1'b1) plus_d = costs1_q[i*CostBits+:CostBits];
+    b3_c = b2_c_q;
+    b3_u = b2_u_q;
+    for (int m = N2 / 2; m >= 1; m = m / 2) begin
+      for (int i = 0; i < m; i++) begin
+        if (b3_c[(2*i+1)*CostBits+:CostBits] < b3_c[2*i*CostBits+:CostBits]) begin
+          b3_c[i*CostBits+:CostBits] = b3_c[(2*i+1)*CostBits+:CostBits];
+          b3_u[i*UB+:UB]             = b3_u[(2*i+1)*UB+:UB];
+        end else begin
+          b3_c[i*CostBits+:CostBits] = b3_c[2*i*CostBits+:CostBits];
+          b3_u[i*UB+:UB]             = b3_u[2*i*UB+:UB];
+        end
+      end
     end
   end
 
-  logic                         valid2_q;
-  logic [NumUnits*CostBits-1:0] costs2_q;
-  logic [UserBits-1:0]          user2_q;
-  logic [CostBits-1:0]          best2_q;
-  logic [UB-1:0]                best_u2_q;
-  logic [CostBits-1:0]          minus2_q;
-  logic [CostBits-1:0]          plus2_q;
-  logic [CostBits-1:0]          second2_q;
-
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) valid2_q <= 1'b0;
-    else valid2_q <= valid1_q && !flush_i;
+  always_ff @(posedge clk_i) begin
+    b1_c_q    <= b1_c[N1*CostBits-1:0];
+    b1_u_q    <= b1_u[N1*UB-1:0];
+    b2_c_q    <= b2_c[N2*CostBits-1:0];
+    b2_u_q    <= b2_u[N2*UB-1:0];
+    best3_q   <= b3_c[CostBits-1:0];
+    best_u3_q <= b3_u[UB-1:0];
   end
+
+  // ---- Edge 4: the neighbours; edges 4-6: the second candidate ----------------------------------
+  logic [UB:0]                  bu3;  // the best unit, one bit wider: best + 1 does not wrap
+  logic [NumUnits*CostBits-1:0] s4_c;
+  logic [N1*CostBits-1:0]       s5_c, s4_c_q;
+  logic [N2*CostBits-1:0]       s6_c, s5_c_q;
+  logic [CostBits-1:0]          minus_d;
+  logic [CostBits-1:0]          plus_d;
+  logic [UB-1:0]                below3, above3;  // the neighbours' units (wrapped at the ends)
+  assign bu3    = {1'b0, best_u3_q};
+  assign below3 = best_u3_q - 1'b1;
+  assign above3 = best_u3_q + 1'b1;
+
+  always_comb begin
+    s4_c = costs_q[3];
+    for (int i = 0; i < NumUnits; i++) begin
+      // |i - best| <= 1: not a second candidate (compared with constants: no adder in front of
+      // the tree).
+      if (bu3 == (UB + 1)'(i) || bu3 == (UB + 1)'(i + 1) || (i > 0 && bu3 == (UB + 1)'(i - 1)))
+        s4_c[i*CostBits+:CostBits] = None;
+    end
+    for (int m = NumUnits / 2; m >= N1; m = m / 2)
+      for (int i = 0; i < m; i++)
+        s4_c[i*CostBits+:CostBits] =
+            (s4_c[(2*i+1)*CostBits+:CostBits] < s4_c[2*i*CostBits+:CostBits])
+                ? s4_c[(2*i+1)*CostBits+:CostBits] : s4_c[2*i*CostBits+:CostBits];
+    s5_c = s4_c_q;
+    for (int m = N1 / 2; m >= N2; m = m / 2)
+      for (int i = 0; i < m; i++)
+        s5_c[i*CostBits+:CostBits] =
+            (s5_c[(2*i+1)*CostBits+:CostBits] < s5_c[2*i*CostBits+:CostBits])
+                ? s5_c[(2*i+1)*CostBits+:CostBits] : s5_c[2*i*CostBits+:CostBits];
+    s6_c = s5_c_q;
+    for (int m = N2 / 2; m >= 1; m = m / 2)
+      for (int i = 0; i < m; i++)
+        s6_c[i*CostBits+:CostBits] =
+            (s6_c[(2*i+1)*CostBits+:CostBits] < s6_c[2*i*CostBits+:CostBits])
+                ? s6_c[(2*i+1)*CostBits+:CostBits] : s6_c[2*i*CostBits+:CostBits];
+    minus_d = best_u3_q == '0 ? None : costs_q[3][below3*CostBits+:CostBits];
+    plus_d  = best_u3_q == '1 ? None : costs_q[3][above3*CostBits+:CostBits];
+  end
+
+  logic [CostBits-1:0] second6_q;
+  logic [CostBits-1:0] best_q   [4:Latency];
+  logic [UB-1:0]       best_u_q [4:Latency];
+  logic [CostBits-1:0] minus_q  [4:Latency];
+  logic [CostBits-1:0] plus_q   [4:Latency];
 
   always_ff @(posedge clk_i) begin
-    costs2_q  <= costs1_q;
-    user2_q   <= user1_q;
-    best2_q   <= best1_q;
-    best_u2_q <= best_u1_q;
-    minus2_q  <= minus_d;
-    plus2_q   <= plus_d;
-    second2_q <= second_d;
+    s4_c_q      <= s4_c[N1*CostBits-1:0];
+    s5_c_q      <= s5_c[N2*CostBits-1:0];
+    second6_q   <= s6_c[CostBits-1:0];
+    best_q[4]   <= best3_q;
+    best_u_q[4] <= best_u3_q;
+    minus_q[4]  <= minus_d;
+    plus_q[4]   <= plus_d;
+    for (int s = 5; s <= Latency; s++) begin
+      best_q[s]   <= best_q[s-1];
+      best_u_q[s] <= best_u_q[s-1];
+      minus_q[s]  <= minus_q[s-1];
+      plus_q[s]   <= plus_q[s-1];
+    end
   end
 
-  assign valid_o  = valid2_q;
-  assign best_o   = best2_q;
-  assign best_u_o = best_u2_q;
-  assign minus_o  = minus2_q;
-  assign plus_o   = plus2_q;
-  assign second_o = second2_q;
-  assign costs_o  = costs2_q;
-  assign user_o   = user2_q;
+  assign valid_o  = valid_q[Latency];
+  assign best_o   = best_q[Latency];
+  assign best_u_o = best_u_q[Latency];
+  assign minus_o  = minus_q[Latency];
+  assign plus_o   = plus_q[Latency];
+  assign second_o = second6_q;
+  assign costs_o  = costs_q[Latency];
+  assign user_o   = user_q[Latency];
 endmodule

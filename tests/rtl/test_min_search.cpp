@@ -23,7 +23,7 @@ namespace hls = stereowalk::hls;
 using stereowalk::rtl_test::Sim;
 
 constexpr int kUnits = hls::kMaxDisparities;
-constexpr int kLatency = 2;
+constexpr int kLatency = 6;  // stereo_min_search Latency
 using Costs = std::array<std::uint32_t, kUnits>;
 
 struct Want {
