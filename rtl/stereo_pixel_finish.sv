@@ -9,8 +9,11 @@
 //
 // Disparities are absolute levels (LB bits, 0 .. 126); the output disparity is relative to
 // DISP_OFFSET. Expects what stereo_min_search delivers: best <= minus, plus, second, and
-// best_d in lo .. last_d when last_d >= lo + 2. Outputs 2 rising edges after the input; user_i
-// rides along.
+// best_d in lo .. last_d when last_d >= lo + 2. Four edges, so that no path between registers
+// chains more than a comparison and an addition: 1 the range tests, the fit's terms, the
+// margin and the product; 2 the flags, the reliability and the odd multiples of den; 3 the
+// fit's comparators and their count; 4 the disparity. Outputs 4 rising edges after the input;
+// user_i rides along.
 module stereo_pixel_finish (
   clk_i,
   rst_ni,
@@ -138,43 +141,45 @@ module stereo_pixel_finish (
     reliability_min1_q <= reliability_min_i;
   end
 
-  // ---- Edge 2: offset, flags, reliability -----------------------------------------------------
-  // offset16 = floor((16 |num| + den) / (2 den)) = #{k = 1..8 : 16 |num| >= (2k - 1) den}.
-  logic [OutBits-1:0] disparity16_d;
-  logic [7:0]         reliability_d;
-  logic [7:0]         flags_d;
+  // ---- Edge 2: the odd multiples of den, the flags, the reliability -----------------------------
+  // offset16 = floor((16 |num| + den) / (2 den)) = #{k = 1..8 : 16 |num| >= (2k - 1) den}; the
+  // multiples as one shift and at most one addition or subtraction each (15 = 16 - 1, ...).
+  localparam integer MB = CostBits + 5;  // a multiple's width
+  logic [8*MB-1:0]     odd_den_d;  // (2k - 1) den at [(k-1)*MB +: MB], k = 1..8
+  logic [OutBits-1:0]  base_d;
+  logic [7:0]          reliability_d;
+  logic [7:0]          flags_d;
+  logic                fit_d;  // the V fit's offset applies (computed, not at a range edge)
 
-  always_comb begin : finish
-    logic [3:0]          mag;
-    logic [CostBits+4:0] odd_den;
-    logic [OutBits-1:0]  base;
+  always_comb begin : flags_and_multiples
+    logic [MB-1:0]       d;
     logic [ProdBits-1:0] margin_scaled;
     logic [7:0]          rel;
     logic [7:0]          flags;
-    // (2k - 1) den as shifts and adds of den (no multiplier), 16 |num| as a shift.
-    mag = '0;
-    for (int k = 1; k <= 8; k++) begin
-      odd_den = '0;
-      for (int b = 0; b < 4; b++)
-        if (((2 * k - 1) >> b) % 2 == 1) odd_den = odd_den + ((CostBits + 5)'(den1_q) << b);
-      if (((CostBits + 5)'(num_abs1_q) << 4) >= odd_den) mag = mag + 4'd1;
-    end
-    if (den1_q == '0) mag = '0;
-    base = OutBits'(rel_d1_q) << SubBits;
+    d = MB'(den1_q);
+    odd_den_d[0*MB+:MB] = d;
+    odd_den_d[1*MB+:MB] = (d << 1) + d;
+    odd_den_d[2*MB+:MB] = (d << 2) + d;
+    odd_den_d[3*MB+:MB] = (d << 3) - d;
+    odd_den_d[4*MB+:MB] = (d << 3) + d;
+    odd_den_d[5*MB+:MB] = (d << 3) + ((d << 1) + d);
+    odd_den_d[6*MB+:MB] = (d << 4) - ((d << 1) + d);
+    odd_den_d[7*MB+:MB] = (d << 4) - d;
+    base_d = OutBits'(rel_d1_q) << SubBits;
     margin_scaled = ProdBits'(margin1_q) << STEREO_UNIQUENESS_SHIFT;
     rel = ((margin1_q >> STEREO_RELIABILITY_SHIFT) > CostBits'(255))
           ? 8'd255 : 8'(margin1_q >> STEREO_RELIABILITY_SHIFT);
     if (no_second1_q) rel = 8'd0;
     flags = truncated1_q ? STEREO_FLAG_TRUNCATED : 8'd0;
-    disparity16_d = '0;
     reliability_d = '0;
+    fit_d = 1'b0;
     if (border1_q) begin
       flags = STEREO_FLAG_BORDER;
+      base_d = '0;
     end else if (edge1_q) begin
       flags = flags | STEREO_FLAG_RANGE_EDGE;
-      disparity16_d = base;
     end else begin
-      disparity16_d = num_neg1_q ? base - OutBits'(mag) : base + OutBits'(mag);
+      fit_d = 1'b1;
       if (lr_fail1_q) flags = flags | STEREO_FLAG_LR_MISMATCH;
       if (no_second1_q || margin_scaled <= uniq_prod1_q) flags = flags | STEREO_FLAG_AMBIGUOUS;
       reliability_d = rel;
@@ -187,9 +192,14 @@ module stereo_pixel_finish (
 
   logic                valid2_q;
   logic [UserBits-1:0] user2_q;
-  logic [OutBits-1:0]  disparity16_q;
-  logic [7:0]          reliability_q;
-  logic [7:0]          flags_q;
+  logic [8*MB-1:0]     odd_den2_q;
+  logic [MB-1:0]       num16_2_q;
+  logic                num_neg2_q;
+  logic                den_zero2_q;
+  logic                fit2_q;
+  logic [OutBits-1:0]  base2_q;
+  logic [7:0]          reliability2_q;
+  logic [7:0]          flags2_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) valid2_q <= 1'b0;
@@ -197,15 +207,76 @@ module stereo_pixel_finish (
   end
 
   always_ff @(posedge clk_i) begin
-    user2_q       <= user1_q;
-    disparity16_q <= disparity16_d;
-    reliability_q <= reliability_d;
-    flags_q       <= flags_d;
+    user2_q        <= user1_q;
+    odd_den2_q     <= odd_den_d;
+    num16_2_q      <= MB'(num_abs1_q) << 4;
+    num_neg2_q     <= num_neg1_q;
+    den_zero2_q    <= den1_q == '0;
+    fit2_q         <= fit_d;
+    base2_q        <= base_d;
+    reliability2_q <= reliability_d;
+    flags2_q       <= flags_d;
   end
 
-  assign valid_o       = valid2_q;
+  // ---- Edge 3: the comparators, their count -----------------------------------------------------
+  // The multiples grow with k, so the comparisons that hold are k = 1 .. m: a thermometer code,
+  // whose count is decoded directly (no adder chain).
+  logic [8:1] ge;
+  logic [3:0] mag_d;
+
+  always_comb begin
+    for (int k = 1; k <= 8; k++) ge[k] = num16_2_q >= odd_den2_q[(k-1)*MB+:MB];
+    mag_d[3] = ge[8];
+    mag_d[2] = ge[4] && !ge[8];
+    mag_d[1] = (ge[2] && !ge[4]) || (ge[6] && !ge[8]);
+    mag_d[0] = (ge[1] && !ge[2]) || (ge[3] && !ge[4]) || (ge[5] && !ge[6]) || (ge[7] && !ge[8]);
+    if (den_zero2_q || !fit2_q) mag_d = '0;
+  end
+
+  logic                valid3_q;
+  logic [UserBits-1:0] user3_q;
+  logic [3:0]          mag3_q;
+  logic                num_neg3_q;
+  logic [OutBits-1:0]  base3_q;
+  logic [7:0]          reliability3_q;
+  logic [7:0]          flags3_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) valid3_q <= 1'b0;
+    else valid3_q <= valid2_q && !flush_i;
+  end
+
+  always_ff @(posedge clk_i) begin
+    user3_q        <= user2_q;
+    mag3_q         <= mag_d;
+    num_neg3_q     <= num_neg2_q;
+    base3_q        <= base2_q;
+    reliability3_q <= reliability2_q;
+    flags3_q       <= flags2_q;
+  end
+
+  // ---- Edge 4: the disparity ------------------------------------------------------------------
+  logic                valid4_q;
+  logic [UserBits-1:0] user4_q;
+  logic [OutBits-1:0]  disparity16_q;
+  logic [7:0]          reliability_q;
+  logic [7:0]          flags_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) valid4_q <= 1'b0;
+    else valid4_q <= valid3_q && !flush_i;
+  end
+
+  always_ff @(posedge clk_i) begin
+    user4_q       <= user3_q;
+    disparity16_q <= num_neg3_q ? base3_q - OutBits'(mag3_q) : base3_q + OutBits'(mag3_q);
+    reliability_q <= reliability3_q;
+    flags_q       <= flags3_q;
+  end
+
+  assign valid_o       = valid4_q;
   assign disparity16_o = disparity16_q;
   assign reliability_o = reliability_q;
   assign flags_o       = flags_q;
-  assign user_o        = user2_q;
+  assign user_o        = user4_q;
 endmodule

@@ -21,7 +21,7 @@ namespace {
 namespace hls = stereowalk::hls;
 using stereowalk::rtl_test::Sim;
 
-constexpr int kLatency = 2;
+constexpr int kLatency = 4;  // stereo_pixel_finish: four edges
 
 struct Case {
   hls::CostSearch s;
