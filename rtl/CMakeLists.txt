@@ -72,6 +72,7 @@ set(STEREOWALK_ENGINE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_reset_sync.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_mcu_bus.sv
   ${STEREOWALK_REGS_SV}
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_param_set.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_input_sync.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_census.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_line_delay.sv
@@ -80,6 +81,7 @@ set(STEREOWALK_ENGINE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_lr_check.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_pixel_finish.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_core.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/stereo_result_fifo.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_bt656_formatter.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_rectifier.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/stereo_engine.sv

@@ -7,7 +7,7 @@
 //
 // Results (result_i, in raster order of the positions the frame's mode consumes: mode 0 the
 // computed rows Reach..Height-Reach-1 and columns Reach..Width-Reach-1, mode 1 every pixel,
-// mode 2 none) go into a FIFO (FifoDepth x 26 bits, one block RAM, synchronous read); a result
+// mode 2 none) go into a FIFO (stereo_result_fifo: FifoDepth x 26 bits, one block RAM); a result
 // arriving with the FIFO full is dropped and overflow_o pulses. The sender emits one word per
 // clock whenever it has one: border, blanking, timing and header words need no result, a
 // computed position waits for its result.
@@ -106,50 +106,27 @@ module stereo_bt656_formatter (
   localparam integer HeaderBits = 16 + 7 + 2 + 6 + 6 + 6 + 8 + 6 + 8;
 
   // ---- Result FIFO: block RAM with its output register as the head --------------------------
-  logic [ResultBits-1:0] fifo_mem [FifoDepth];
-  logic [FifoBits:0]     wr_ptr_q;
-  logic [FifoBits:0]     rd_ptr_q;
-  logic [FifoBits:0]     ram_count;
-  logic                  ram_full;
-  logic                  ram_empty;
-  logic                  push;
-  logic                  rd_en;
+  logic                  push;  // the result is taken (the FIFO is not full, or flushes)
   logic                  pop;  // the sender takes the head this clock
-  logic                  head_valid_q;
-  logic [ResultBits-1:0] head_q;
+  logic                  head_valid;  // the FIFO's head holds the oldest result
+  logic [ResultBits-1:0] head;
+  logic [FifoBits+1:0]   fifo_count;
 
-  assign ram_count = wr_ptr_q - rd_ptr_q;
-  assign ram_full  = ram_count[FifoBits];
-  assign ram_empty = ram_count == '0;
-  // During a flush the FIFO empties, so the same clock's result always fits.
-  assign push  = result_valid_i && (!ram_full || flush_i);
-  assign rd_en = !flush_i && !ram_empty && (!head_valid_q || pop);
-
-  always_ff @(posedge clk_i) begin
-    if (push) fifo_mem[wr_ptr_q[FifoBits-1:0]] <= result_i;
-  end
-
-  always_ff @(posedge clk_i) begin
-    if (rd_en) head_q <= fifo_mem[rd_ptr_q[FifoBits-1:0]];
-  end
-
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      wr_ptr_q     <= '0;
-      rd_ptr_q     <= '0;
-      head_valid_q <= 1'b0;
-    end else begin
-      wr_ptr_q <= wr_ptr_q + {{FifoBits{1'b0}}, push};
-      if (flush_i) begin
-        rd_ptr_q     <= wr_ptr_q;
-        head_valid_q <= 1'b0;
-      end else begin
-        rd_ptr_q <= rd_ptr_q + {{FifoBits{1'b0}}, rd_en};
-        if (rd_en) head_valid_q <= 1'b1;
-        else if (pop) head_valid_q <= 1'b0;
-      end
-    end
-  end
+  stereo_result_fifo #(
+    .FifoDepth(FifoDepth),
+    .Bits     (ResultBits)
+  ) u_fifo (
+    .clk_i      (clk_i),
+    .rst_ni     (rst_ni),
+    .flush_i    (flush_i),
+    .wr_valid_i (result_valid_i),
+    .wr_data_i  (result_i),
+    .wr_accept_o(push),
+    .rd_valid_o (head_valid),
+    .rd_data_o  (head),
+    .rd_pop_i   (pop),
+    .count_o    (fifo_count)
+  );
 
   // ---- Pending and current frame --------------------------------------------------------------
   logic                  pend_valid_q;
@@ -218,8 +195,8 @@ module stereo_bt656_formatter (
   assign want_result  = active_q && !line0 && (pos_q >= PosBits'(2))
                      && ((cur_mode == 2'd0 && computed) || cur_mode == 2'd1);
   assign skipping     = skip_q != '0;
-  assign skip_pop     = skipping && head_valid_q;
-  assign use_pop      = want_result && !skipping && head_valid_q;
+  assign skip_pop     = skipping && head_valid;
+  assign use_pop      = want_result && !skipping && head_valid;
   assign pop          = skip_pop || use_pop;
   assign emit         = active_q && (!want_result || use_pop);
   assign take         = pend_valid_q && (!active_q || (emit && last_word));
@@ -272,17 +249,17 @@ module stereo_bt656_formatter (
       pix_rel   = pix_x[7:0] ^ pix_y[7:0];
       pix_flags = pix_y[6:0] + cur_number[6:0];
     end else if (computed) begin
-      pix_disp  = head_q[25:16];
-      pix_rel   = head_q[15:8];
-      pix_flags = head_q[6:0];
+      pix_disp  = head[25:16];
+      pix_rel   = head[15:8];
+      pix_flags = head[6:0];
     end else begin
       pix_disp  = '0;
       pix_rel   = '0;
       pix_flags = STEREO_FLAG_BORDER[6:0];
     end
-    if (head_q[7:0] == 8'd0) luma = 8'd1;
-    else if (head_q[7:0] == 8'd255) luma = 8'd254;
-    else luma = head_q[7:0];
+    if (head[7:0] == 8'd0) luma = 8'd1;
+    else if (head[7:0] == 8'd255) luma = 8'd254;
+    else luma = head[7:0];
     if (cur_mode == 2'd1) begin
       pixel_word = {luma, LumaChroma, luma, LumaChroma};
     end else begin
@@ -384,4 +361,26 @@ module stereo_bt656_formatter (
   assign video_data_o  = video_data_q;
   assign overflow_o    = overflow_q;
   assign busy_o        = active_q || pend_valid_q;
+
+`ifndef SYNTHESIS
+  // Checked from the first clock edge after the first reset (the state is random before it),
+  // not during one; no reset net in the assertions (Verilator would see the asynchronous reset
+  // used synchronously).
+  logic reset_seen_q;
+  logic checks_on_q;
+  initial reset_seen_q = 1'b0;
+  initial checks_on_q = 1'b0;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      reset_seen_q <= 1'b1;
+      checks_on_q  <= 1'b0;
+    end else begin
+      checks_on_q <= reset_seen_q;
+    end
+  end
+  // The FIFO never holds more than its RAM and head, and the sender takes only a held head.
+  a_fifo_count: assert property (@(posedge clk_i) disable iff (!checks_on_q)
+                                fifo_count <= (FifoBits + 2)'(FifoDepth + 1));
+  a_pop_held: assert property (@(posedge clk_i) disable iff (!checks_on_q) !pop || head_valid);
+`endif
 endmodule

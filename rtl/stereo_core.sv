@@ -110,6 +110,30 @@ module stereo_core (
     end
   end
 
+`ifndef SYNTHESIS
+  // Checked from the first clock edge after the first reset (the state is random before it),
+  // not during one; no reset net in the assertions (Verilator would see the asynchronous reset
+  // used synchronously).
+  logic reset_seen_q;
+  logic checks_on_q;
+  initial reset_seen_q = 1'b0;
+  initial checks_on_q = 1'b0;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      reset_seen_q <= 1'b1;
+      checks_on_q  <= 1'b0;
+    end else begin
+      checks_on_q <= reset_seen_q;
+    end
+  end
+  // A frame's set is legal (stereo_param_set takes only such sets): the register map's output
+  // modes, and at least 3 levels searched (DISP_MAX >= DISP_MIN + 2).
+  a_mode_legal: assert property (@(posedge clk_i) disable iff (!checks_on_q)
+                                !params_write_i || mode_i != 2'd3);
+  a_range_legal: assert property (@(posedge clk_i) disable iff (!checks_on_q)
+      !params_write_i || {1'b0, disp_max_i} >= {1'b0, disp_min_i} + (DB + 1)'(2));
+`endif
+
   // ---- Element record through stages 1 .. 9 ---------------------------------------------------
   // x, y (to stage 4), frame tag, "computed" (a window centre), "the frame's last pixel", luma.
   localparam integer Stages = 9;

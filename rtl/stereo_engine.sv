@@ -12,7 +12,7 @@
 // the frame's set, or, if inconsistent, the previous set stays and STATUS.PARAMS_REJECTED is
 // set. The core keeps one set per frame tag, so a write in mid-frame never reaches that frame.
 // The frame start is the camera's: the first pixel the rectifier takes (a rectified frame
-// reaches the matcher reach + 1 rows later; its set waits in cam_set_*_q meanwhile).
+// reaches the matcher reach + 1 rows later; its set waits in stereo_param_set meanwhile).
 // Reset: rst_ni asserts asynchronously and releases synchronously (stereo_reset_sync); the
 // engine then waits for the next frame start. STATUS sticky bits clear on CTRL.SOFT_RESET.
 module stereo_engine (
@@ -44,7 +44,6 @@ module stereo_engine (
   parameter integer BandRows = STEREO_RECT_DEFAULT_BAND_ROWS;  // the rectifier's line buffers
   localparam integer Passes = 1;  // NumUnits = 64 only (stereo_core checks it)
   localparam integer PassBits = 1;
-  localparam integer Reach = STEREO_CENSUS_RADIUS + Window / 2;
   localparam integer XBits = $clog2(Width + 1);
   localparam integer YBits = $clog2(Height);
   localparam integer DB = STEREO_DISP_BITS;
@@ -293,115 +292,61 @@ module stereo_engine (
 
   // ---- The frame's parameter set ----------------------------------------------------------------
   // Taken when the camera's first pixel of a frame is (the rectifier's input), as
-  // board::FpgaRegisters::frame_start; held in cam_set_*_q until the frame reaches the core
+  // board::FpgaRegisters::frame_start; held in stereo_param_set until the frame reaches the core
   // (at once when it passes through, reach + 1 rows later when it is rectified: the rectifier
   // takes no new frame before the last one is out, so one set in waiting is enough).
   logic       cam_frame_taken;
   logic       frame_taken;  // ... while CTRL.ENABLE: the engine takes the frame
-  logic [5:0] act_disp_min_q;
-  logic [5:0] act_disp_max_q;
-  logic [5:0] act_disp_offset_q;
-  logic [7:0] act_uniqueness_q;
-  logic [5:0] act_lr_max_diff_q;
-  logic [7:0] act_reliability_min_q;
-  logic [1:0] act_output_mode_q;
-  logic       act_rect_enable_q;
-  logic       params_ok;
-  logic       params_take;  // the frame start takes the shadowed set: not held, and consistent
-  logic [5:0] frame_disp_min;
-  logic [5:0] frame_disp_max;
-  logic [5:0] frame_disp_offset;
-  logic [7:0] frame_uniqueness;
-  logic [5:0] frame_lr_max_diff;
-  logic [7:0] frame_reliability_min;
-  logic [1:0] frame_output_mode;
-  logic [5:0] cam_set_disp_min_q;
-  logic [5:0] cam_set_disp_max_q;
-  logic [5:0] cam_set_disp_offset_q;
-  logic [7:0] cam_set_uniqueness_q;
-  logic [5:0] cam_set_lr_max_diff_q;
-  logic [7:0] cam_set_reliability_min_q;
-  logic [1:0] cam_set_output_mode_q;
+  logic       params_rejected;  // a frame start found the shadowed set inconsistent
+  logic [5:0] cam_set_disp_min;
+  logic [5:0] cam_set_disp_max;
+  logic [5:0] cam_set_disp_offset;
+  logic [7:0] cam_set_uniqueness;
+  logic [5:0] cam_set_lr_max_diff;
+  logic [7:0] cam_set_reliability_min;
+  logic [1:0] cam_set_output_mode;
   logic [6:0] cam_set_status_q;  // STATUS as the frame started: its header's
 
   assign cam_frame_taken = cam_valid_i && cam_ready_o && cam_frame_start_i;
   assign frame_taken     = cam_frame_taken && ctrl_enable;
 
-  // The ranges are the register map's (the 8-bit thresholds use their full range).
-  function automatic logic in_range(input logic [7:0] value, input logic [7:0] lo,
-                                    input logic [7:0] hi);
-    in_range = value >= lo && value <= hi;
-  endfunction
-  // DISP_OFFSET + DISP_MIN must leave 3 candidates inside the image (EngineParams::check).
-  assign params_ok = in_range(8'(reg_disp_min), 8'(STEREO_DISP_MIN_MIN), 8'(STEREO_DISP_MIN_MAX))
-                     && in_range(8'(reg_disp_max), 8'(STEREO_DISP_MAX_MIN), 8'(STEREO_DISP_MAX_MAX))
-                     && in_range(8'(reg_disp_offset), 8'(STEREO_DISP_OFFSET_MIN),
-                                 8'(STEREO_DISP_OFFSET_MAX))
-                     && in_range(8'(reg_lr_max_diff), 8'(STEREO_LR_MAX_DIFF_MIN),
-                                 8'(STEREO_LR_MAX_DIFF_MAX))
-                     && 32'(reg_disp_offset) + 32'(reg_disp_min) + 2 * Reach + 3 <= Width
-                     && in_range(8'(reg_output_mode), 8'(STEREO_OUTPUT_MODE_MIN),
-                                 8'(STEREO_OUTPUT_MODE_MAX))
-                     && {1'b0, reg_disp_max} >= {1'b0, reg_disp_min} + 7'(STEREO_DISP_RANGE_MIN_GAP);
-  // CTRL.PARAM_HOLD: the firmware writes a set over several bus cycles; no frame start in between
-  // may take half of it.
-  assign params_commit = frame_taken && !ctrl_param_hold;
-  assign params_take   = params_ok && !ctrl_param_hold;
-  assign frame_disp_min        = params_take ? reg_disp_min : act_disp_min_q;
-  assign frame_disp_max        = params_take ? reg_disp_max : act_disp_max_q;
-  assign frame_disp_offset     = params_take ? reg_disp_offset : act_disp_offset_q;
-  assign frame_uniqueness      = params_take ? reg_uniqueness : act_uniqueness_q;
-  assign frame_lr_max_diff     = params_take ? reg_lr_max_diff : act_lr_max_diff_q;
-  assign frame_reliability_min = params_take ? reg_reliability_min : act_reliability_min_q;
-  assign frame_output_mode     = params_take ? reg_output_mode : act_output_mode_q;
-  // The rectifier samples it with the frame's first pixel; a frame the engine does not take
-  // keeps the last set's (its output goes nowhere).
-  assign frame_rect_enable = (ctrl_enable && params_take) ? reg_rect_enable : act_rect_enable_q;
+  stereo_param_set #(
+    .Width (Width),
+    .Window(Window)
+  ) u_param_set (
+    .clk_i                (clk_i),
+    .rst_ni               (rst_n),
+    .ctrl_enable_i        (ctrl_enable),
+    .param_hold_i         (ctrl_param_hold),
+    .frame_taken_i        (frame_taken),
+    .reg_disp_min_i       (reg_disp_min),
+    .reg_disp_max_i       (reg_disp_max),
+    .reg_disp_offset_i    (reg_disp_offset),
+    .reg_uniqueness_i     (reg_uniqueness),
+    .reg_lr_max_diff_i    (reg_lr_max_diff),
+    .reg_reliability_min_i(reg_reliability_min),
+    .reg_output_mode_i    (reg_output_mode),
+    .reg_rect_enable_i    (reg_rect_enable),
+    .commit_o             (params_commit),
+    .rejected_o           (params_rejected),
+    .set_disp_min_o       (cam_set_disp_min),
+    .set_disp_max_o       (cam_set_disp_max),
+    .set_disp_offset_o    (cam_set_disp_offset),
+    .set_uniqueness_o     (cam_set_uniqueness),
+    .set_lr_max_diff_o    (cam_set_lr_max_diff),
+    .set_reliability_min_o(cam_set_reliability_min),
+    .set_output_mode_o    (cam_set_output_mode),
+    .rect_enable_o        (frame_rect_enable)
+  );
 
-  always_ff @(posedge clk_i or negedge rst_n) begin
-    if (!rst_n) begin
-      act_disp_min_q        <= STEREO_DISP_MIN_RESET;
-      act_disp_max_q        <= STEREO_DISP_MAX_RESET;
-      act_disp_offset_q     <= STEREO_DISP_OFFSET_RESET;
-      act_uniqueness_q        <= STEREO_UNIQUENESS_RESET;
-      act_lr_max_diff_q   <= STEREO_LR_MAX_DIFF_RESET;
-      act_reliability_min_q <= STEREO_RELIABILITY_MIN_RESET;
-      act_output_mode_q     <= STEREO_OUTPUT_MODE_RESET;
-      act_rect_enable_q     <= STEREO_RECT_CTRL_ENABLE_RESET;
-    end else if (frame_taken) begin
-      act_disp_min_q        <= frame_disp_min;
-      act_disp_max_q        <= frame_disp_max;
-      act_disp_offset_q     <= frame_disp_offset;
-      act_uniqueness_q        <= frame_uniqueness;
-      act_lr_max_diff_q   <= frame_lr_max_diff;
-      act_reliability_min_q <= frame_reliability_min;
-      act_output_mode_q     <= frame_output_mode;
-      act_rect_enable_q     <= frame_rect_enable;
-    end
-  end
-
-  // The set of the frame the camera is sending, until the core and the formatter take it.
+  // STATUS as the frame started, for its header.
   logic [6:0] status_byte;
   always_ff @(posedge clk_i or negedge rst_n) begin
     if (!rst_n) begin
-      cam_set_disp_min_q        <= STEREO_DISP_MIN_RESET;
-      cam_set_disp_max_q        <= STEREO_DISP_MAX_RESET;
-      cam_set_disp_offset_q     <= STEREO_DISP_OFFSET_RESET;
-      cam_set_uniqueness_q        <= STEREO_UNIQUENESS_RESET;
-      cam_set_lr_max_diff_q   <= STEREO_LR_MAX_DIFF_RESET;
-      cam_set_reliability_min_q <= STEREO_RELIABILITY_MIN_RESET;
-      cam_set_output_mode_q     <= STEREO_OUTPUT_MODE_RESET;
-      cam_set_status_q          <= '0;
+      cam_set_status_q <= '0;
     end else if (frame_taken) begin
-      cam_set_disp_min_q        <= frame_disp_min;
-      cam_set_disp_max_q        <= frame_disp_max;
-      cam_set_disp_offset_q     <= frame_disp_offset;
-      cam_set_uniqueness_q        <= frame_uniqueness;
-      cam_set_lr_max_diff_q   <= frame_lr_max_diff;
-      cam_set_reliability_min_q <= frame_reliability_min;
-      cam_set_output_mode_q     <= frame_output_mode;
       // STATUS before this commit, with IN_FRAME: what the model engine puts in the header.
-      cam_set_status_q          <= status_byte | 7'(1);
+      cam_set_status_q <= status_byte | 7'(1);
     end
   end
 
@@ -438,7 +383,7 @@ module stereo_engine (
       end else begin
         if (formatter_overflow) overflow_q <= 1'b1;
         if (sync_lost || rect_sync_lost) sync_lost_q <= 1'b1;
-        if (params_commit && !params_ok) params_rejected_q <= 1'b1;
+        if (params_rejected) params_rejected_q <= 1'b1;
       end
       if (frame_done) frames_done_q <= frames_done_q + 16'd1;
       if (frame_start) frames_started_q <= frames_started_q + 16'd1;
@@ -468,13 +413,13 @@ module stereo_engine (
     .el_left_i        (el_left),
     .el_right_i       (el_right),
     .params_write_i   (frame_start),
-    .mode_i           (cam_set_output_mode_q),
-    .disp_offset_i    (DB'(cam_set_disp_offset_q)),
-    .disp_min_i       (DB'(cam_set_disp_min_q)),
-    .disp_max_i       (DB'(cam_set_disp_max_q)),
-    .uniqueness_i     (cam_set_uniqueness_q),
-    .lr_max_diff_i    (DB'(cam_set_lr_max_diff_q)),
-    .reliability_min_i(cam_set_reliability_min_q),
+    .mode_i           (cam_set_output_mode),
+    .disp_offset_i    (DB'(cam_set_disp_offset)),
+    .disp_min_i       (DB'(cam_set_disp_min)),
+    .disp_max_i       (DB'(cam_set_disp_max)),
+    .uniqueness_i     (cam_set_uniqueness),
+    .lr_max_diff_i    (DB'(cam_set_lr_max_diff)),
+    .reliability_min_i(cam_set_reliability_min),
     .result_valid_o   (result_valid),
     .result_o         (result)
   );
@@ -494,13 +439,13 @@ module stereo_engine (
     .frame_start_i    (frame_start),
     .frame_number_i   (frames_started_q),
     .status_i         (cam_set_status_q),
-    .mode_i           (cam_set_output_mode_q),
-    .disp_min_i       (cam_set_disp_min_q),
-    .disp_max_i       (cam_set_disp_max_q),
-    .disp_offset_i    (cam_set_disp_offset_q),
-    .uniqueness_i     (cam_set_uniqueness_q),
-    .lr_max_diff_i    (cam_set_lr_max_diff_q),
-    .reliability_min_i(cam_set_reliability_min_q),
+    .mode_i           (cam_set_output_mode),
+    .disp_min_i       (cam_set_disp_min),
+    .disp_max_i       (cam_set_disp_max),
+    .disp_offset_i    (cam_set_disp_offset),
+    .uniqueness_i     (cam_set_uniqueness),
+    .lr_max_diff_i    (cam_set_lr_max_diff),
+    .reliability_min_i(cam_set_reliability_min),
     .result_valid_i   (result_valid),
     .result_i         (result),
     .video_valid_o    (video_valid_o),

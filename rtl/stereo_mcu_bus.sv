@@ -96,7 +96,11 @@ module stereo_mcu_bus (
   end
 
   assign bus_rd_o = rd_active && !rd_active_q;
+`ifndef STEREOWALK_FORMAL_BUG_BUS_STROBE
   assign bus_wr_o = wr_active && !wr_active_q;
+`else
+  assign bus_wr_o = wr_active;  // seeded bug: a write strobe for every clock of the cycle
+`endif
 
   // ---- Address and data ---------------------------------------------------------------------
   // Taken every clock until a bus cycle is active (the last sample is the one at the edge that

@@ -635,4 +635,36 @@ module stereo_rectifier (
 
   logic unused_rect;
   assign unused_rect = ^{mw_gx, mw_gy};
+
+`ifndef SYNTHESIS
+  // Checked from the first clock edge after the first reset (the state is random before it),
+  // not during one; no reset net in the assertions (Verilator would see the asynchronous reset
+  // used synchronously).
+  logic reset_seen_q;
+  logic checks_on_q;
+  initial reset_seen_q = 1'b0;
+  initial checks_on_q = 1'b0;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      reset_seen_q <= 1'b1;
+      checks_on_q  <= 1'b0;
+    end else begin
+      checks_on_q <= reset_seen_q;
+    end
+  end
+  // The map pointer's node is inside the grid's banks (its half indices fit, no alias of
+  // another node), and a rectified pixel offered and not taken stays, unchanged, until taken
+  // (unless the frame is dropped or a new one starts).
+  logic        held_q;
+  logic [17:0] held_pixel_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) held_q <= 1'b0;
+    else held_q <= !pt && out_valid_q && !out_ready_i && !kill && !start;
+  end
+  always_ff @(posedge clk_i) held_pixel_q <= {out_fs_q, out_ls_q, out_left_q, out_right_q};
+  a_map_node: assert property (@(posedge clk_i) disable iff (!checks_on_q) !(map_wr_i && mw_in_grid)
+      || ((32'(mw_gx) >> 1) < (GridCols + 1) / 2 && (32'(mw_gy) >> 1) < (GridRows + 1) / 2));
+  a_out_held: assert property (@(posedge clk_i) disable iff (!checks_on_q) !held_q
+      || (out_valid_q && {out_fs_q, out_ls_q, out_left_q, out_right_q} == held_pixel_q));
+`endif
 endmodule

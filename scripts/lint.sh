@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Lints the RTL: `verilator --lint-only -Wall` on every rtl/*.sv and on the generated register
-# block stereo_regs.sv (each file's module as the top, its submodules found in rtl/ and the
-# generated dir), then Yosys generic synthesis of stereo_pixel_finish, stereo_regs,
-# stereo_mcu_bus, the engine and the rectifier (also on its own) at reduced sizes. Exits
-# non-zero on any warning or error of either tool.
+# Lints the RTL: `verilator --lint-only -Wall --assert` (the assertions as the tests build
+# them) on every rtl/*.sv and on the generated register block stereo_regs.sv (each file's
+# module as the top, its submodules found in rtl/ and the generated dir), then Yosys generic
+# synthesis of stereo_pixel_finish, stereo_regs, stereo_mcu_bus, the engine and the rectifier
+# (also on its own) at reduced sizes. Exits non-zero on any warning or error of either tool.
 # Usage: scripts/lint.sh [GENERATED_DIR]
 #   GENERATED_DIR holds stereo_fixed_point.vh, stereo_regs.vh and
 #   stereo_regs.sv (the build's rtl/generated; default build/release/rtl/generated, configured
@@ -18,8 +18,8 @@ status=0
 sources=("$root"/rtl/*.sv "$gen/stereo_regs.sv")
 for src in "${sources[@]}"; do
   top=$(basename "$src" .sv)
-  if ! out=$(verilator --lint-only -Wall "$root/rtl/lint.vlt" -I"$gen" -y "$root/rtl" -y "$gen" \
-      --top-module "$top" "$src" 2>&1) || [ -n "$out" ]; then
+  if ! out=$(verilator --lint-only -Wall --assert "$root/rtl/lint.vlt" -I"$gen" -y "$root/rtl" \
+      -y "$gen" --top-module "$top" "$src" 2>&1) || [ -n "$out" ]; then
     echo "lint: verilator: $top" >&2
     printf '%s\n' "$out" >&2
     status=1

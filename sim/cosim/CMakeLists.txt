@@ -23,7 +23,8 @@ set(_engine_params -GWidth=${STEREOWALK_ENGINE_WIDTH} -GHeight=${STEREOWALK_ENGI
     -GWindow=${STEREOWALK_WINDOW} -GNumUnits=${STEREOWALK_ENGINE_UNITS})
 
 # The verilated engine (see stereowalk_verilated_library). Randomized X and reset values (the
-# harness seeds them) so that nothing depends on an uninitialized register.
+# harness seeds them) so that nothing depends on an uninitialized register; --assert checks the
+# RTL's assertions in every co-simulation.
 # STEREOWALK_VERILATOR_THREADS > 1 builds a multi-threaded model (Verilator --threads).
 set(STEREOWALK_VERILATOR_THREADS 1 CACHE STRING "Threads of the verilated engine model")
 # Verilator 5.006 finds too little independent work in this design for two threads and says
@@ -45,7 +46,7 @@ verilate(stereowalk_engine_rtl
   ${_engine_threads}
   # The waveform leaves out RAM contents (arrays over 64 words); the rest is ~10 kB a cycle,
   # so the harness dumps a window of cycles.
-  VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -O3 --trace-max-array 64
+  VERILATOR_ARGS -Wall --assert --x-assign unique --x-initial unique -O3 --trace-max-array 64
                  ${_engine_thread_args} ${_engine_params})
 
 add_library(stereowalk_cosim STATIC src/engine_cosim.cpp)

@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # -Wall: any lint warning fails the Verilator run (warnings are fatal). Randomized X and reset
 # values (seeded by the testbench), so that nothing depends on an uninitialized register.
-set(_rtl_verilator_args -Wall --x-assign unique --x-initial unique)
+# --assert: the RTL's assertions (inside `ifndef SYNTHESIS) stop the simulation when they fail.
+set(_rtl_verilator_args -Wall --assert --x-assign unique --x-initial unique)
 
 # The verilated model is a library of its own, compiled without the project's warning flags
 # (Verilator's runtime is not -Wextra clean) and included as a system library.
@@ -97,7 +98,8 @@ add_dependencies(test_mcu_regs_model stereowalk_regs_rtl)
 # One testbench (bt656_formatter_tb.hpp, top tb_bt656_formatter.sv) verilated at the engine's
 # size and at a small one with a shallow FIFO; the stream is held to host/video's encode_frame
 # and decoded back.
-set(STEREOWALK_RTL_SOURCES_tb_bt656_formatter ${STEREOWALK_RTL_DIR}/stereo_bt656_formatter.sv
+set(STEREOWALK_RTL_SOURCES_tb_bt656_formatter ${STEREOWALK_RTL_DIR}/stereo_result_fifo.sv
+  ${STEREOWALK_RTL_DIR}/stereo_bt656_formatter.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/tb_bt656_formatter.sv)
 foreach(_bt656 "test_bt656_formatter;352;288;${STEREOWALK_WINDOW};4096"
                "test_bt656_formatter_small;40;24;5;64")
