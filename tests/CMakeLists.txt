@@ -37,3 +37,5 @@ if(STEREOWALK_RTL)
   add_subdirectory(rtl)
   add_subdirectory(cosim)
 endif()
+# The formal proofs need Yosys and a solver, not Verilator.
+add_subdirectory(formal)
