@@ -120,6 +120,10 @@ class EngineCosim::Impl {
   }
 
   ~Impl() {
+    // Verilator 5.006 unregisters the model's scopes (--assert makes some) from the thread's
+    // current context, not the model's: with two models alive, destroying the first would reach
+    // into the second's (freed) context.
+    Verilated::threadContextp(context_.get());
     top_->final();
     if (trace_) trace_->close();
   }
